@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(pushview VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(PUSHVIEW_WITH_TORCH "Build the LibTorch U-Net completion (src/learn)" ON)
+option(PUSHVIEW_BUILD_TESTS "Build the Catch2 tests" ON)
+option(PUSHVIEW_BUILD_BENCHMARKS "Build the Google Benchmark timings" ON)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
+
+set(PUSHVIEW_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+
+# One target per src/ folder; each folder's CMakeLists.txt says what it links.
+add_subdirectory(src/pipeline)   # pushview_pipeline: the paper's method, pure (OpenCV core/imgproc + Eigen)
+add_subdirectory(src/render)     # pushview_render: every VTK render, off-screen on OSMesa
+add_subdirectory(src/eval)       # pushview_eval: scene/result I/O, metrics, bench, reports, gates
+add_subdirectory(src/sim)        # pushview_sim: procedural scenes and the push simulator
+if(PUSHVIEW_WITH_TORCH)
+  add_subdirectory(src/learn)    # pushview_learn: the U-Net completion of Sec. IV-B
+endif()
+add_subdirectory(src/cli)        # the `pushview` executable
+
+if(PUSHVIEW_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2 REQUIRED)
+  include(Catch)
+  add_subdirectory(tests)
+endif()
+
+if(PUSHVIEW_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

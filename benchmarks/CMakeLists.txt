@@ -1,0 +1,3 @@
+add_executable(bench_pipeline bench_pipeline.cpp)
+target_link_libraries(bench_pipeline PRIVATE pushview_pipeline benchmark::benchmark)
+set_target_properties(bench_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package PushView needs. Idempotent, non-interactive.
+# Usage: sudo scripts/setup.sh   (root is required for apt-get)
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git
+  libopencv-dev libeigen3-dev
+  libvtk9-dev libosmesa6-dev
+  nlohmann-json3-dev libcli11-dev libspdlog-dev libtbb-dev
+  catch2 libbenchmark-dev
+  libtorch-dev
+  chromium fonts-dejavu-core
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "setup: done"

@@ -1,0 +1,10 @@
+# The `pushview` executable: a thin layer of CLI11 subcommands.
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(pushview ${CLI_SOURCES})
+target_link_libraries(pushview PRIVATE pushview_eval pushview_sim pushview_render CLI11::CLI11 spdlog::spdlog)
+if(PUSHVIEW_WITH_TORCH)
+  target_link_libraries(pushview PRIVATE pushview_learn)
+  target_compile_definitions(pushview PRIVATE PUSHVIEW_WITH_TORCH=1)
+endif()
+target_compile_options(pushview PRIVATE ${PUSHVIEW_WARNINGS})
+set_target_properties(pushview PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

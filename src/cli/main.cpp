@@ -1,0 +1,37 @@
+// `pushview`: the command-line front end. Errors in input files surface as
+// one line naming the file and the problem, exit code 2.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.hpp"
+#include "eval/input_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"PushView: occluded-fruit perception and branch pushing (Gursoy et al.), with an evaluation harness"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "pushview 0.1.0");
+  namespace c = pushview::cli;
+  c::register_run(app);
+  c::register_synth(app);
+  c::register_push_sim(app);
+  c::register_validate(app);
+  c::register_bench(app);
+  c::register_render(app);
+  c::register_gate(app);
+  c::register_compare(app);
+  c::register_train_completion(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const pushview::InputError& e) {
+    std::fprintf(stderr, "pushview: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pushview: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,11 @@
+# pushview_learn: the U-Net completion of Sec. IV-B in LibTorch (CPU).
+find_package(Torch REQUIRED)
+file(GLOB LEARN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(LEARN_SOURCES)
+  add_library(pushview_learn STATIC ${LEARN_SOURCES})
+  target_include_directories(pushview_learn PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(pushview_learn PUBLIC pushview_pipeline PRIVATE ${TORCH_LIBRARIES})
+  target_compile_options(pushview_learn PRIVATE ${PUSHVIEW_WARNINGS})
+else()
+  add_library(pushview_learn INTERFACE)
+endif()

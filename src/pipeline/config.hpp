@@ -1,0 +1,135 @@
+// Parameters of every stage, one small struct per stage, grouped in
+// PipelineConfig. Defaults are the paper's where it gives a value; where it
+// does not, the comment says where the value comes from. Every field can be
+// overridden from the `--config` JSON (src/eval/config_io.cpp), by the same
+// name, under the stage's key (e.g. {"hough2d": {"rho_th_px": 15}}).
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+namespace pushview {
+
+enum class FruitType { Apple, Lemon, Orange };
+const char* to_string(FruitType t);
+// Returns false for an unknown name.
+bool parse_fruit_type(const std::string& name, FruitType* out);
+
+// Sec. IV-A, partial fruit segmentation in HSV. OpenCV's HSV ranges: H in
+// [0, 180), S and V in [0, 255]. The hue window of a profile bounds where the
+// histogram peak is searched; the final thresholds come from the histogram
+// (peak +- the width at which the histogram falls to `valley_fraction` of the
+// peak), so that they follow the lighting.
+struct FruitProfile {
+  double hue_lo = 0, hue_hi = 180;  // search window; lo > hi wraps through 0 (red)
+  double max_hue_half_width = 12;   // clamp of the histogram-derived half width
+  double sat_min = 90;              // floor of the saturation threshold
+  double val_min = 35;              // floor of the value threshold
+  double diameter_m = 0.075;        // typical diameter, a prior for ROI and merging
+};
+
+struct FruitSegmentationConfig {
+  FruitProfile apple{170, 12, 14, 70, 30, 0.075};   // red to green-red (hue wraps)
+  FruitProfile lemon{20, 36, 9, 90, 45, 0.065};
+  FruitProfile orange{6, 22, 9, 110, 40, 0.075};
+  double valley_fraction = 0.15;    // histogram level that ends the fruit's hue band
+  double adaptive_sat_fraction = 0.45;  // S threshold = max(sat_min, this * S median of hue band)
+  int min_blob_area_px = 150;       // smaller blobs are noise, not fruit
+  int open_kernel_px = 3;           // morphological opening before blob extraction
+  double merge_depth_m = 0.04;      // blobs of one fruit cut by an occluder: depth within this
+  double min_depth_m = 0.1, max_depth_m = 3.0;  // valid fruit depth range
+};
+
+// Eq. (crop) and the map r: a square ROI centred on the segmented fruit.
+struct RoiConfig {
+  int d_roi_px = 0;             // fixed side; 0 = adaptive: scale * max(visible bbox, prior diameter)
+  double adaptive_scale = 2.2;  // Hypothesis 1: the whole fruit must fit in the ROI
+  int min_side_px = 56;         // never smaller than the network input
+  int net_side_px = 56;         // the U-Net input of Sec. IV-B
+};
+
+// Hypothesis 2: the geometric completion fits an ellipse to the fruit's own
+// silhouette boundary, leaving out the part it shares with an occluder.
+struct EllipseCompletionConfig {
+  int occluder_margin_px = 3;       // contour points this close to an occluder are shared boundary
+  int min_boundary_points = 12;     // fewer own-boundary points: fall back to the whole contour
+  double max_aspect = 2.2;          // fits more elongated than this are rejected (fruits are not)
+  double max_size_vs_prior = 2.0;   // fits larger than this times the prior diameter are rejected
+};
+
+// Sec. V-A: occlusion ratio and view gradient O_f.
+struct ViewGradientConfig {
+  double r_o = 0.10;  // not given in the paper; 0.1 separates the fit noise of a whole fruit
+};
+
+// Sec. V-B: branch segmentation in HSV (bark: brown to grey, not saturated)
+// and the 2D Hough transform with removal of similar lines.
+struct BranchSegmentationConfig {
+  double sat_max = 150;           // bark is less saturated than fruit
+  double val_min = 12, val_max = 200;
+  double leaf_hue_lo = 30, leaf_hue_hi = 95, leaf_sat_min = 60;  // green leaves are not branch
+  double max_depth_behind_fruit_m = 0.6;  // ignore background beyond fruit depth + this
+  int open_kernel_px = 3;
+};
+
+struct Hough2DConfig {
+  double rho_res_px = 1.0;
+  double theta_res_rad = 0.0174533;  // 1 degree
+  int threshold = 30;
+  double min_length_px = 35;
+  double max_gap_px = 8;
+  double rho_th_px = 25;             // paper, Sec. VII (15-25 in other scenes)
+  double theta_th_rad = 0.5235988;   // pi/6, paper Sec. VII
+  int max_segments = 30;             // longest kept; bounds the 3D stage's work
+};
+
+// Algorithm 1: the 3D extension of the Hough transform.
+struct Hough3DConfig {
+  double d_pi_m = 0.012;           // keep branch points within this of the plane Pi
+  double extent_margin_px = 10;    // and whose projection falls along the 2D segment
+  double cell_m = 0.005;           // the in-plane raster ("new 2D image") cell
+  int threshold = 6;               // second Hough votes, in cells
+  double min_length_m = 0.04;
+  double max_gap_m = 0.02;
+  int point_stride = 1;            // subsample branch points for speed
+  double merge_angle_rad = 0.17;   // 3D duplicates: within ~10 degrees and
+  double merge_dist_m = 0.02;      // this distance between the lines
+  bool offset_to_axis = true;      // move the front-surface line back by the branch radius
+};
+
+// Sec. VI-A: the view frustum (elliptical cone from the camera to the fruit)
+// and Algorithm 2.
+struct LineDecisionConfig {
+  // The printed cone has the fruit's full width and height as semi-axes; we
+  // use half the estimated size times this margin (1 = the fruit's outline).
+  double frustum_margin = 1.0;
+  double d_v_m = 0.05;  // not given in the paper
+};
+
+// Sec. VI-B: the push action.
+struct PushConfig {
+  double tool_angle_rad = 0.7853982;  // pi/4 to the principal axis
+  // Where the arm comes from, in the camera frame: the push point on the
+  // frustum nearer to it is taken (paper: "closer to the robot"). Default:
+  // below and right of the camera, as the BAZAR right arm.
+  Eigen::Vector3d robot_base_m{0.25, 0.30, 0.0};
+  double min_distance_m = 0.03;  // floor on d_push for tiny visible parts
+};
+
+struct PipelineConfig {
+  FruitSegmentationConfig fruit;
+  RoiConfig roi;
+  EllipseCompletionConfig ellipse;
+  ViewGradientConfig view_gradient;
+  BranchSegmentationConfig branch;
+  Hough2DConfig hough2d;
+  Hough3DConfig hough3d;
+  LineDecisionConfig line_decision;
+  PushConfig push;
+  bool has_fruit_type = false;   // true: only look for `fruit_type`
+  FruitType fruit_type = FruitType::Orange;
+  bool always_detect_lines = true;  // detect lines even when not occluded (for line recall)
+};
+
+}  // namespace pushview

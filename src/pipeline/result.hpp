@@ -1,0 +1,73 @@
+// Plain result structs of one pipeline run. They mirror the run-result
+// format `pushview-result/1` of shared/contract.md (src/eval writes them).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "config.hpp"
+
+namespace pushview {
+
+enum class Status { Ok, NoFruit, NotOccluded, NoBranch };
+const char* to_string(Status s);
+
+// The elliptical cone of Sec. VI-A: apex at the camera centre, axis towards
+// the fruit centre p_c, semi-axes a_m, b_m at distance |p_c| along
+// x_axis / y_axis (unit vectors orthogonal to the axis, in the camera frame).
+struct ViewFrustum {
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();  // p_c
+  Eigen::Vector3d x_axis = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d y_axis = Eigen::Vector3d::UnitY();
+  double a_m = 0.0, b_m = 0.0;
+};
+
+struct Segment2D {
+  Eigen::Vector2d p0_px, p1_px;
+};
+
+struct Segment3D {
+  Eigen::Vector3d p0_m, p1_m;
+  bool near_view = false;  // within d_V of the frustum and in front of the fruit
+};
+
+struct FruitEstimate {
+  FruitType type = FruitType::Orange;
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  // completed centroid (u-hat_c, v-hat_c)
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();   // p-hat_c
+  Eigen::Vector2d size_m = Eigen::Vector2d::Zero();     // (w-hat_f, h-hat_f) in metres
+  Eigen::Vector2d size_px = Eigen::Vector2d::Zero();
+  cv::Mat mask_visible;  // CV_8UC1 full image, 255 = M (segmented visible part)
+  cv::Mat mask_full;     // CV_8UC1 full image, 255 = completed fruit
+  cv::Rect roi;          // the ROI in the image (may extend past the border)
+  double occlusion_ratio = 0.0;
+  bool occluded = false;
+  Eigen::Vector2d view_gradient = Eigen::Vector2d::Zero();  // unit O_f (image plane)
+  double visible_depth_m = 0.0;  // median depth of the visible fruit
+  ViewFrustum frustum;
+};
+
+struct PushAction {
+  int line_index = -1;  // into PipelineResult::lines
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d direction_m = Eigen::Vector3d::Zero();
+  double distance_m = 0.0;
+  Eigen::Vector3d tool_axis_m = Eigen::Vector3d::Zero();
+  bool crosses_frustum = false;  // which case of the push-point rule applied
+};
+
+struct PipelineResult {
+  Status status = Status::NoFruit;
+  std::optional<FruitEstimate> fruit;
+  std::vector<Segment2D> lines_2d;  // after similar-line removal
+  std::vector<Segment3D> lines;     // every detected 3D segment
+  std::optional<PushAction> push;
+  std::vector<std::pair<std::string, double>> timings_ms;  // per stage, then "total"
+};
+
+}  // namespace pushview

@@ -1,0 +1,11 @@
+# pushview_render: every VTK render, off-screen through an OSMesa context (see offscreen_context.cpp).
+file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(RENDER_SOURCES)
+  add_library(pushview_render STATIC ${RENDER_SOURCES})
+  target_include_directories(pushview_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(pushview_render PUBLIC pushview_pipeline)
+  target_compile_options(pushview_render PRIVATE ${PUSHVIEW_WARNINGS})
+else()
+  add_library(pushview_render INTERFACE)
+  target_include_directories(pushview_render INTERFACE ${PROJECT_SOURCE_DIR}/src)
+endif()

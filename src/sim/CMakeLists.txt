@@ -1,0 +1,11 @@
+# pushview_sim: procedural orchard scenes (`synth`) and the push simulator (`push-sim`).
+file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(SIM_SOURCES)
+  add_library(pushview_sim STATIC ${SIM_SOURCES})
+  target_include_directories(pushview_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(pushview_sim PUBLIC pushview_eval pushview_render)
+  target_compile_options(pushview_sim PRIVATE ${PUSHVIEW_WARNINGS})
+else()
+  add_library(pushview_sim INTERFACE)
+  target_include_directories(pushview_sim INTERFACE ${PROJECT_SOURCE_DIR}/src)
+endif()
