@@ -1,0 +1,28 @@
+// The `--config` JSON of `run` and `bench`: every stage's fields of
+// PipelineConfig under the stage's key, plus the top-level keys
+// "fruit_type" (apple|lemon|orange), "completion" ("ellipse"|"unet") and
+// "unet_model" (path of the weights). Unknown keys are an error (typos in a
+// config would otherwise pass silently).
+#pragma once
+
+#include <string>
+
+#include "pipeline/config.hpp"
+
+namespace pushview {
+
+struct RunConfig {
+  PipelineConfig pipeline;
+  std::string completion = "ellipse";                 // "ellipse" | "unet"
+  std::string unet_model = "models/unet_completion.pt";  // relative to the working directory
+};
+
+// Throws InputError(path, problem) for a missing file, invalid JSON, an
+// unknown key or a value of the wrong type.
+RunConfig load_run_config(const std::string& path);
+// Parses JSON text; `origin` names the source in errors.
+RunConfig parse_run_config(const std::string& json_text, const std::string& origin);
+// Every field, as JSON text (pretty-printed), e.g. for metrics.json.
+std::string run_config_to_json(const RunConfig& cfg);
+
+}  // namespace pushview
