@@ -1,4 +1,5 @@
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(test_io ${TEST_SOURCES})
-target_link_libraries(test_io PRIVATE pushview_eval pushview_catch_main)
+# The subcommand itself is tested through CLI11 as main.cpp would run it.
+add_executable(test_io ${TEST_SOURCES} ${PROJECT_SOURCE_DIR}/src/cli/cmd_validate.cpp)
+target_link_libraries(test_io PRIVATE pushview_eval pushview_catch_main CLI11::CLI11)
 catch_discover_tests(test_io TEST_PREFIX "io: ")

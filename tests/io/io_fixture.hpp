@@ -68,7 +68,7 @@ inline pushview::Scene make_scene() {
   g.center_m = {0.1, 0.0, 0.7};
   g.mask_full_file = "fruit_2_full.png";
   g.mask_visible_file = "fruit_2_visible.png";
-  g.mask_full = cv::Mat::zeros(30, 40, CV_8UC1);
+  g.mask_full = cv::Mat(30, 40, CV_8UC1, cv::Scalar(0));  // a new buffer: g shares f's Mats
   cv::rectangle(g.mask_full, cv::Rect(32, 0, 8, 8), 255, cv::FILLED);
   g.mask_visible = g.mask_full.clone();
   g.visible_fraction = 1.0;
