@@ -1,9 +1,53 @@
-// PLACEHOLDER until its issue lands: replace this whole file.
-#include <stdexcept>
+// `pushview run`: one frame through the pipeline, result directory out.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
 #include "cli/commands.hpp"
+#include "cli/estimator_factory.hpp"
+#include "eval/config_io.hpp"
+#include "eval/input_error.hpp"
+#include "eval/run_io.hpp"
+
 namespace pushview::cli {
+
 void register_run(CLI::App& app) {
-  auto* sub = app.add_subcommand("run", "(not built yet)");
-  sub->callback([] { throw std::runtime_error("'run' is not implemented yet"); });
+  struct Opts {
+    std::string scene, rgb, depth, camera, out, config, fruit;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* sub = app.add_subcommand("run", "Run the pipeline on one scene or raw RGB-D frame; write result.json and masks");
+  auto* scene = sub->add_option("--scene", o->scene, "Scene directory (pushview-scene/1)");
+  auto* rgb = sub->add_option("--rgb", o->rgb, "Raw frame: 8-bit RGB PNG");
+  auto* depth = sub->add_option("--depth", o->depth, "Raw frame: 16-bit depth PNG (z in camera.depth_scale_m units)");
+  auto* camera = sub->add_option("--camera", o->camera, "Raw frame: camera JSON (the contract's camera object)");
+  sub->add_option("--out", o->out, "Output directory for result.json and its masks")->required();
+  sub->add_option("--config", o->config, "JSON overriding pipeline parameters (see docs/config.md)");
+  sub->add_option("--fruit", o->fruit, "Request a fruit type")->check(CLI::IsMember({"apple", "lemon", "orange"}));
+  scene->excludes(rgb)->excludes(depth)->excludes(camera);
+  rgb->needs(depth)->needs(camera);
+  depth->needs(rgb);
+  camera->needs(rgb);
+  sub->callback([o] {
+    if (o->scene.empty() && o->rgb.empty()) throw CLI::RequiredError("--scene or --rgb/--depth/--camera");
+    RunConfig cfg = o->config.empty() ? RunConfig{} : load_run_config(o->config);
+    if (!o->fruit.empty()) {
+      cfg.pipeline.has_fruit_type = parse_fruit_type(o->fruit, &cfg.pipeline.fruit_type);
+    }
+    const Frame frame = o->scene.empty() ? load_raw_frame(o->rgb, o->depth, o->camera) : load_scene_frame(o->scene);
+    const auto estimator = make_estimator(cfg);
+    const PipelineResult result = run_pipeline(frame, cfg.pipeline, *estimator);
+    std::string id = o->scene.empty() ? std::filesystem::path(o->rgb).stem().string()
+                                      : std::filesystem::path(o->scene).lexically_normal().filename().string();
+    if (id.empty()) id = std::filesystem::path(o->scene).parent_path().filename().string();
+    write_result_dir(result, id, o->out);
+    double total = 0;
+    for (const auto& [k, v] : result.timings_ms)
+      if (k == "total") total = v;
+    std::printf("%s: %s, %zu lines, %.1f ms -> %s/result.json\n", id.c_str(), to_string(result.status),
+                result.lines.size(), total, o->out.c_str());
+  });
 }
+
 }  // namespace pushview::cli

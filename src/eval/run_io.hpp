@@ -16,6 +16,11 @@ namespace pushview {
 // Precondition: scene.bgr and scene.depth_raw loaded (load_scene(dir, true)).
 Frame frame_from_scene(const Scene& scene);
 
+// The frame of a scene directory: only camera, rgb and depth are needed
+// (annotations may be absent). Every image or mask path named in scene.json
+// must stay inside the directory. Throws InputError naming the file.
+Frame load_scene_frame(const std::string& scene_dir);
+
 // Raw frame: rgb PNG, 16-bit depth PNG, camera JSON (the contract's `camera`
 // object, alone or inside a scene.json). Throws InputError naming the file.
 Frame load_raw_frame(const std::string& rgb_path, const std::string& depth_path,

@@ -30,9 +30,9 @@ struct FruitProfile {
 };
 
 struct FruitSegmentationConfig {
-  FruitProfile apple{170, 12, 14, 70, 30, 0.075};   // red to green-red (hue wraps)
-  FruitProfile lemon{20, 36, 9, 90, 45, 0.065};
-  FruitProfile orange{6, 22, 9, 110, 40, 0.075};
+  FruitProfile apple{170, 12, 14, 110, 40, 0.075};   // red to green-red (hue wraps)
+  FruitProfile lemon{20, 36, 9, 120, 50, 0.065};
+  FruitProfile orange{6, 22, 9, 140, 50, 0.075};
   double valley_fraction = 0.15;    // histogram level that ends the fruit's hue band
   double adaptive_sat_fraction = 0.45;  // S threshold = max(sat_min, this * S median of hue band)
   int min_blob_area_px = 150;       // smaller blobs are noise, not fruit

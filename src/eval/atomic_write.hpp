@@ -1,0 +1,16 @@
+// Write a whole file so that readers never see half of it: write a
+// temporary file beside the target, then rename it over the target.
+#pragma once
+
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace pushview {
+
+// Throws InputError(path, problem) when the file cannot be written.
+void write_file_atomic(const std::string& path, const std::string& bytes);
+// Encodes by the extension (.png, .jpg) with OpenCV, then writes atomically.
+void write_image_atomic(const std::string& path, const cv::Mat& image);
+
+}  // namespace pushview

@@ -1,0 +1,197 @@
+// Sec. IV-A, partial fruit segmentation in HSV (see fruit_segmentation.hpp).
+#include "pipeline/fruit_segmentation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace pushview {
+
+const FruitProfile& profile_for(const FruitSegmentationConfig& cfg, FruitType t) {
+  switch (t) {
+    case FruitType::Apple: return cfg.apple;
+    case FruitType::Lemon: return cfg.lemon;
+    case FruitType::Orange: return cfg.orange;
+  }
+  return cfg.orange;
+}
+
+namespace {
+
+bool hue_in(double h, double lo, double hi) { return lo <= hi ? (h >= lo && h <= hi) : (h >= lo || h <= hi); }
+int wrap180(int h) { return ((h % 180) + 180) % 180; }
+
+double median_of(std::vector<float>& v) {
+  if (v.empty()) return 0.0;
+  auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p, const FruitSegmentationConfig& cfg) {
+  // Histogram of hue over the pixels that are coloured enough to be fruit.
+  double hist[180] = {0};
+  const uchar smin = static_cast<uchar>(std::clamp(p.sat_min, 0.0, 255.0));
+  const uchar vmin = static_cast<uchar>(std::clamp(p.val_min, 0.0, 255.0));
+  for (int r = 0; r < hsv.rows; r += 2) {  // every other row and column: the histogram barely changes
+    const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < hsv.cols; c += 2)
+      if (row[c][1] >= smin && row[c][2] >= vmin) hist[row[c][0] % 180] += 1.0;
+  }
+  double smooth[180];
+  for (int h = 0; h < 180; ++h) smooth[h] = (hist[wrap180(h - 1)] + 2 * hist[h] + hist[wrap180(h + 1)]) / 4.0;
+  int peak = -1;
+  double best = 0;
+  for (int h = 0; h < 180; ++h)
+    if (hue_in(h, p.hue_lo, p.hue_hi) && smooth[h] > best) best = smooth[h], peak = h;
+  if (peak < 0 || best < 4) return std::nullopt;
+  // Walk out from the peak while the histogram stays above the valley level,
+  // never past the profile's window nor the half-width clamp.
+  const double level = cfg.valley_fraction * best;
+  const int maxw = static_cast<int>(p.max_hue_half_width);
+  int lo = 0, hi = 0;
+  while (lo < maxw && hue_in(wrap180(peak - lo - 1), p.hue_lo, p.hue_hi) && smooth[wrap180(peak - lo - 1)] > level) ++lo;
+  while (hi < maxw && hue_in(wrap180(peak + hi + 1), p.hue_lo, p.hue_hi) && smooth[wrap180(peak + hi + 1)] > level) ++hi;
+  HueBand band;
+  band.lo = wrap180(peak - lo - 1);  // one bin of slack on each side
+  band.hi = wrap180(peak + hi + 1);
+  // Saturation threshold follows the lighting: a fraction of the median
+  // saturation of the in-band pixels, floored by the profile.
+  std::vector<float> sats;
+  for (int r = 0; r < hsv.rows; r += 2) {
+    const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < hsv.cols; c += 2)
+      if (row[c][1] >= smin && row[c][2] >= vmin && hue_in(row[c][0], band.lo, band.hi)) sats.push_back(row[c][1]);
+  }
+  band.sat_min = std::max(p.sat_min, cfg.adaptive_sat_fraction * median_of(sats));
+  band.val_min = p.val_min;
+  return band;
+}
+
+cv::Mat band_mask(const cv::Mat& hsv, const HueBand& band) {
+  cv::Mat m(hsv.size(), CV_8UC1);
+  const uchar smin = static_cast<uchar>(std::clamp(band.sat_min, 0.0, 255.0));
+  const uchar vmin = static_cast<uchar>(std::clamp(band.val_min, 0.0, 255.0));
+  uchar lut[180];
+  for (int h = 0; h < 180; ++h) lut[h] = hue_in(h, band.lo, band.hi) ? 255 : 0;
+  for (int r = 0; r < hsv.rows; ++r) {
+    const cv::Vec3b* in = hsv.ptr<cv::Vec3b>(r);
+    uchar* out = m.ptr<uchar>(r);
+    for (int c = 0; c < hsv.cols; ++c)
+      out[c] = (in[c][1] >= smin && in[c][2] >= vmin) ? lut[in[c][0] % 180] : 0;
+  }
+  return m;
+}
+
+namespace {
+
+struct Piece {
+  int label;
+  cv::Rect bbox;
+  double area;
+  cv::Point2d centroid;
+  double depth;
+};
+
+// Fills holes smaller than a fraction of the blob (specular highlights are
+// unsaturated and punch holes into the mask; occluders do not sit inside).
+void fill_small_holes(cv::Mat& mask, double max_fraction) {
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(mask.clone(), contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+  for (size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] < 0) continue;  // outer contour
+    const double hole = cv::contourArea(contours[i]);
+    const double outer = cv::contourArea(contours[static_cast<size_t>(hierarchy[i][3])]);
+    if (hole < max_fraction * outer) cv::drawContours(mask, contours, static_cast<int>(i), 255, cv::FILLED);
+  }
+}
+
+}  // namespace
+
+std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                              const FruitSegmentationConfig& cfg, std::optional<FruitType> type) {
+  std::vector<FruitType> types = type ? std::vector<FruitType>{*type}
+                                      : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
+  const cv::Point2d image_centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
+  const double r_max = cv::norm(image_centre);
+  std::optional<FruitBlob> best;
+  double best_score = 0;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px));
+  for (FruitType t : types) {
+    const FruitProfile& prof = profile_for(cfg, t);
+    auto band = derive_hue_band(hsv, prof, cfg);
+    if (!band) continue;
+    cv::Mat mask = band_mask(hsv, *band);
+    cv::Mat valid = (depth_m > cfg.min_depth_m) & (depth_m < cfg.max_depth_m);
+    if (cfg.open_kernel_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+    std::vector<Piece> pieces;
+    for (int l = 1; l < n; ++l) {
+      const int area = stats.at<int>(l, cv::CC_STAT_AREA);
+      if (area < cfg.min_blob_area_px / 4) continue;  // small pieces may still join a fruit
+      const cv::Rect bb(stats.at<int>(l, 0), stats.at<int>(l, 1), stats.at<int>(l, 2), stats.at<int>(l, 3));
+      std::vector<float> zs;
+      for (int r = bb.y; r < bb.y + bb.height; ++r) {
+        const int* lr = labels.ptr<int>(r);
+        const float* dr = depth_m.ptr<float>(r);
+        const uchar* vr = valid.ptr<uchar>(r);
+        for (int c = bb.x; c < bb.x + bb.width; ++c)
+          if (lr[c] == l && vr[c]) zs.push_back(dr[c]);
+      }
+      if (zs.size() < 0.2 * area) continue;  // colour without depth: not a reachable fruit
+      const double z_piece = median_of(zs);
+      if (std::max(bb.width, bb.height) > 1.6 * prof.diameter_m * K.fx / z_piece) continue;  // larger than a fruit
+      pieces.push_back({l, bb, static_cast<double>(area), {centroids.at<double>(l, 0), centroids.at<double>(l, 1)},
+                        z_piece});
+    }
+    std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.area > b.area; });
+    std::vector<bool> used(pieces.size(), false);
+    for (size_t i = 0; i < pieces.size(); ++i) {
+      if (used[i]) continue;
+      used[i] = true;
+      const double diam_px = prof.diameter_m * K.fx / pieces[i].depth;
+      std::vector<size_t> members{i};
+      cv::Rect bb = pieces[i].bbox;
+      double area = pieces[i].area;
+      for (size_t k = i + 1; k < pieces.size(); ++k) {
+        if (used[k] || std::abs(pieces[k].depth - pieces[i].depth) > cfg.merge_depth_m) continue;
+        const cv::Rect joined = bb | pieces[k].bbox;
+        if (std::max(joined.width, joined.height) > 1.25 * diam_px) continue;  // larger than one fruit
+        used[k] = true;
+        members.push_back(k);
+        bb = joined;
+        area += pieces[k].area;
+      }
+      if (area < cfg.min_blob_area_px) continue;
+      const cv::Point2d c(bb.x + 0.5 * bb.width, bb.y + 0.5 * bb.height);
+      const double score = area * (1.0 - 0.5 * cv::norm(c - image_centre) / r_max);
+      if (best && score <= best_score) continue;
+      FruitBlob blob;
+      blob.type = t;
+      blob.mask = cv::Mat::zeros(mask.size(), CV_8UC1);
+      for (size_t m : members) blob.mask.setTo(255, labels == pieces[m].label);
+      fill_small_holes(blob.mask, 0.03);
+      blob.bbox = bb;
+      blob.area_px = cv::countNonZero(blob.mask);
+      std::vector<float> zs;
+      for (int r = bb.y; r < bb.y + bb.height; ++r)
+        for (int cc = bb.x; cc < bb.x + bb.width; ++cc) {
+          const float z = depth_m.at<float>(r, cc);
+          if (blob.mask.at<uchar>(r, cc) && z > cfg.min_depth_m && z < cfg.max_depth_m) zs.push_back(z);
+        }
+      blob.depth_median_m = median_of(zs);
+      blob.band = *band;
+      best = std::move(blob);
+      best_score = score;
+    }
+  }
+  return best;
+}
+
+}  // namespace pushview

@@ -1,0 +1,50 @@
+// Algorithm 1 (Sec. V-B), the 3D extension of the Hough transform. For each
+// 2D segment: the plane Pi through the camera centre and the segment, with
+// normal N = r1 x r2 (r_i the back-projected rays of the end points; the
+// printed (u1,v1) x (u2,v2) is a slip, paper-notes.md); the branch points
+// with |N . p| < d_Pi (the printed "filtered out" is a slip: these are
+// kept) whose image lies along the segment; the rotation R(K, alpha) that
+// takes N onto z (K = z x N normalised, cos alpha = z.N / |z||N|), so the kept
+// points lie near z' = 0; their (x', y') rasterised on a metric grid (the
+// "new 2D image"); a second Hough there; each found segment lifted back with
+// R(K, -alpha). Two branches that overlap in the image at different depths
+// are two lines in the plane's raster, hence two 3D segments.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "pipeline/camera.hpp"
+#include "pipeline/config.hpp"
+#include "pipeline/hough2d.hpp"
+#include "pipeline/result.hpp"
+
+namespace pushview {
+
+struct BranchPoints {
+  std::vector<Eigen::Vector2f> uv;  // pixel
+  std::vector<Eigen::Vector3d> p_cam;
+};
+
+// m applied to the branch pixels that have depth (every `stride`-th pixel).
+BranchPoints branch_points(const cv::Mat& branch_mask, const cv::Mat& depth_m, const Intrinsics& K, int stride);
+
+// The rotation that takes the unit plane normal n onto the z axis.
+Eigen::Matrix3d rotation_normal_to_z(const Eigen::Vector3d& n);
+
+// The 3D segments from one 2D segment (Algorithm 1, lines 5-11).
+std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const BranchPoints& pts, const Intrinsics& K,
+                                            const Hough3DConfig& cfg);
+
+// Merges 3D segments that are near-parallel and near each other (the same
+// branch found from several 2D segments).
+std::vector<Segment3D> merge_similar_3d(std::vector<Segment3D> segs, const Hough3DConfig& cfg);
+
+// The whole of Algorithm 1 after the 2D Hough: every 2D segment extended,
+// duplicates merged.
+std::vector<Segment3D> detect_segments_3d(const std::vector<BranchSegment2D>& segs2d, const cv::Mat& branch_mask,
+                                          const cv::Mat& depth_m, const Intrinsics& K, const Hough3DConfig& cfg);
+
+}  // namespace pushview

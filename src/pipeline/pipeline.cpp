@@ -1,0 +1,163 @@
+// The method of the paper as a short script of stage calls (see pipeline.hpp).
+#include "pipeline/pipeline.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/branch_segmentation.hpp"
+#include "pipeline/fruit_segmentation.hpp"
+#include "pipeline/hough2d.hpp"
+#include "pipeline/hough3d.hpp"
+#include "pipeline/line_decision.hpp"
+#include "pipeline/push_action.hpp"
+#include "pipeline/roi.hpp"
+#include "pipeline/view_frustum.hpp"
+#include "pipeline/view_gradient.hpp"
+
+namespace pushview {
+namespace {
+
+class StageClock {
+ public:
+  explicit StageClock(PipelineResult& r) : r_(r), start_(now()), last_(start_) {}
+  void lap(const char* stage) {
+    const auto t = now();
+    r_.timings_ms.emplace_back(stage, ms(last_, t));
+    last_ = t;
+  }
+  void finish() { r_.timings_ms.emplace_back("total", ms(start_, now())); }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static Clock::time_point now() { return Clock::now(); }
+  static double ms(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  }
+  PipelineResult& r_;
+  Clock::time_point start_, last_;
+};
+
+// Pixels of the ROI that stand in front of the fruit's silhouette: non-fruit
+// pixels nearer than the visible fruit's median depth plus half a radius.
+// Depth holes (D435 edges) take the nearest non-fruit reading around them,
+// and ROI pixels outside the image count as occluders (truncated fruit).
+cv::Mat occluder_mask(const cv::Mat& depth_roi, const cv::Mat& visible_roi, const cv::Rect& roi, const cv::Size& image,
+                      double z_fruit, double radius_m) {
+  cv::Mat z = depth_roi.clone();
+  z.setTo(1e6f, (depth_roi <= 0) | (visible_roi > 0));
+  cv::Mat filled;
+  cv::erode(z, filled, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(9, 9)));
+  z = depth_roi.clone();
+  filled.copyTo(z, depth_roi <= 0);
+  cv::Mat occ = (z < static_cast<float>(z_fruit + 0.5 * radius_m)) & (visible_roi == 0);
+  cv::Mat inside = cv::Mat::zeros(roi.size(), CV_8UC1);
+  const cv::Rect in_img = (roi & cv::Rect(0, 0, image.width, image.height)) - roi.tl();
+  inside(in_img).setTo(255);
+  occ.setTo(255, inside == 0);
+  return occ;
+}
+
+void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const cv::Mat& fruit_mask, double max_depth,
+                  const PipelineConfig& cfg, StageClock& clock) {
+  const cv::Mat branch = segment_branches(hsv, f.depth_m, fruit_mask, max_depth, cfg.branch);
+  clock.lap("branch_segmentation");
+  const std::vector<BranchSegment2D> segs2d = detect_segments_2d(branch, cfg.hough2d);
+  for (const auto& s : segs2d) r.lines_2d.push_back(s.seg);
+  clock.lap("hough2d");
+  r.lines = detect_segments_3d(segs2d, branch, f.depth_m, f.K, cfg.hough3d);
+  clock.lap("hough3d");
+}
+
+}  // namespace
+
+PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const CompletionEstimator& completion) {
+  if (f.bgr.empty() || f.bgr.type() != CV_8UC3) throw std::invalid_argument("run_pipeline: bgr must be CV_8UC3");
+  if (f.depth_m.type() != CV_32FC1 || f.depth_m.size() != f.bgr.size())
+    throw std::invalid_argument("run_pipeline: depth_m must be CV_32FC1 of the image's size");
+  if (!f.K.valid()) throw std::invalid_argument("run_pipeline: invalid intrinsics");
+
+  PipelineResult r;
+  StageClock clock(r);
+  cv::Mat hsv;
+  cv::cvtColor(f.bgr, hsv, cv::COLOR_BGR2HSV);
+
+  // Sec. IV-A: the visible fruit M and its depth D_f.
+  const auto type = cfg.has_fruit_type ? std::optional<FruitType>(cfg.fruit_type) : std::nullopt;
+  const std::optional<FruitBlob> blob = segment_target_fruit(hsv, f.depth_m, f.K, cfg.fruit, type);
+  clock.lap("fruit_segmentation");
+  if (!blob) {
+    r.status = Status::NoFruit;
+    if (cfg.always_detect_lines) detect_lines(r, hsv, f, cv::Mat(), cfg.fruit.max_depth_m, cfg, clock);
+    clock.finish();
+    return r;
+  }
+  const double z_vis = blob->depth_median_m;
+  const double prior_px = profile_for(cfg.fruit, blob->type).diameter_m * f.K.fx / z_vis;
+
+  // Eq. (crop): the ROI D'_M, and what stands in front of the fruit in it.
+  const cv::Rect roi = choose_roi(blob->bbox, prior_px, cfg.roi);
+  CompletionInput cin;
+  cin.visible_mask = crop_roi(blob->mask, roi);
+  cin.depth_m = crop_roi(f.depth_m, roi);
+  cin.fruit_depth_m = z_vis;
+  cin.expected_diameter_px = prior_px;
+  cin.occluder_mask = occluder_mask(cin.depth_m, cin.visible_mask, roi, f.bgr.size(), z_vis,
+                                    0.5 * profile_for(cfg.fruit, blob->type).diameter_m);
+  clock.lap("roi");
+
+  // Sec. IV-B: the completed fruit M-hat', reinserted by r.
+  const CompletionOutput cout = completion.complete(cin);
+  cv::Mat full_roi = cout.full_mask.empty() ? cin.visible_mask.clone() : cout.full_mask;
+  clock.lap("completion");
+
+  // Sec. V-A: occlusion ratio and view gradient.
+  const ViewGradient g = view_gradient(cin.visible_mask, full_roi, cfg.view_gradient);
+  FruitEstimate fruit;
+  fruit.type = blob->type;
+  fruit.mask_visible = blob->mask;
+  fruit.mask_full = cv::Mat::zeros(f.bgr.size(), CV_8UC1);
+  reinsert_roi(full_roi, roi, fruit.mask_full);
+  fruit.roi = roi;
+  fruit.occlusion_ratio = g.occlusion_ratio;
+  fruit.occluded = g.occluded;
+  fruit.view_gradient = g.o_f;
+  fruit.visible_depth_m = z_vis;
+  fruit.center_px = g.completed_centroid_px + Eigen::Vector2d(roi.x, roi.y);
+  const cv::Rect full_bb = cv::boundingRect(full_roi);
+  fruit.size_px = {double(full_bb.width), double(full_bb.height)};
+  // Fruit centre in 3D (paper-notes.md): the depth at the completed centroid
+  // is often on the occluder, so take the visible median depth plus the
+  // fruit's radius along the ray.
+  const double radius_m = 0.25 * (fruit.size_px.x() / f.K.fx + fruit.size_px.y() / f.K.fy) * z_vis;
+  const double z_c = z_vis + radius_m;
+  fruit.center_m = backproject(f.K, fruit.center_px.x(), fruit.center_px.y(), z_c);
+  fruit.size_m = {fruit.size_px.x() * z_c / f.K.fx, fruit.size_px.y() * z_c / f.K.fy};
+  // Sec. VI-A: the view frustum.
+  fruit.frustum = make_view_frustum(fruit.center_m, fruit.size_m, cfg.line_decision.frustum_margin);
+  clock.lap("view_gradient");
+  r.fruit = fruit;
+
+  // Sec. V-B, Algorithm 1: branch lines (also for an unoccluded fruit, so
+  // that every frame reports the branches it sees).
+  const double max_depth = z_c + cfg.branch.max_depth_behind_fruit_m;
+  if (fruit.occluded || cfg.always_detect_lines) detect_lines(r, hsv, f, blob->mask, max_depth, cfg, clock);
+
+  // Sec. VI, Algorithm 2 and the push action.
+  const int best = decide_push_line(r.lines, fruit.frustum, g.o_f, f.K, cfg.line_decision);
+  if (!fruit.occluded) {
+    r.status = Status::NotOccluded;
+  } else if (best < 0) {
+    r.status = Status::NoBranch;
+  } else {
+    const double d_push = push_distance(blob->mask, z_vis, f.K);
+    r.push = plan_push(r.lines[static_cast<size_t>(best)], best, fruit.frustum, g.o_f, d_push, f.K, cfg.push);
+    r.status = Status::Ok;
+  }
+  clock.lap("line_decision_push");
+  clock.finish();
+  return r;
+}
+
+}  // namespace pushview

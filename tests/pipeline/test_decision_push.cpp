@@ -1,0 +1,96 @@
+// Algorithm 2 and Sec. VI-B: the line decision picks the candidate most
+// perpendicular to O_f; both cases of the push-point rule.
+#include <catch2/catch.hpp>
+
+#include "pipeline/line_decision.hpp"
+#include "pipeline/push_action.hpp"
+#include "pipeline/view_frustum.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+using namespace pushview;
+
+namespace {
+
+ViewFrustum frustum_ahead() {
+  return make_view_frustum(Eigen::Vector3d(0, 0, 0.6), Eigen::Vector2d(0.08, 0.08), 1.0);
+}
+
+}  // namespace
+
+TEST_CASE("the line decision picks the near-view line most perpendicular to O_f", "[decision]") {
+  Intrinsics K;
+  const ViewFrustum V = frustum_ahead();
+  const Eigen::Vector2d o_f(0, 1);  // occluded part below the centre
+  std::vector<Segment3D> lines;
+  // 0: through the frustum, 30 degrees off horizontal.
+  lines.push_back({{-0.1, 0.01 - 0.0577, 0.5}, {0.1, 0.01 + 0.0577, 0.5}, false});
+  // 1: through the frustum, horizontal: the most perpendicular to O_f = (0, 1).
+  lines.push_back({{-0.1, 0.01, 0.52}, {0.1, 0.01, 0.52}, false});
+  // 2: horizontal too but behind the fruit: excluded.
+  lines.push_back({{-0.1, 0.0, 0.75}, {0.1, 0.0, 0.75}, false});
+  // 3: horizontal, far from the frustum: excluded.
+  lines.push_back({{-0.1, 0.4, 0.5}, {0.1, 0.4, 0.5}, false});
+  const int best = decide_push_line(lines, V, o_f, K, LineDecisionConfig{});
+  CHECK(best == 1);
+  CHECK(lines[0].near_view);
+  CHECK(lines[1].near_view);
+  CHECK_FALSE(lines[2].near_view);
+  CHECK_FALSE(lines[3].near_view);
+  // gamma = |alpha - pi/2|: 0 for the horizontal line, 30 degrees for the other.
+  CHECK(perpendicularity_gap(lines[1], o_f, K) == Approx(0.0).margin(1e-6));
+  CHECK(perpendicularity_gap(lines[0], o_f, K) == Approx(M_PI / 6).margin(0.02));
+}
+
+TEST_CASE("push point: a line crossing the frustum is pushed where it meets the surface nearer the robot", "[push]") {
+  Intrinsics K;
+  const ViewFrustum V = frustum_ahead();
+  const Segment3D line{{-0.1, 0.0, 0.5}, {0.1, 0.0, 0.5}, true};
+  PushConfig cfg;
+  cfg.robot_base_m = {0.4, 0.0, 0.0};  // robot to the right
+  const PushAction p = plan_push(line, 0, V, {0, 1}, 0.07, K, cfg);
+  CHECK(p.crosses_frustum);
+  // The cone's half-width at z = 0.5 is 0.04 * 0.5 / 0.6.
+  CHECK(p.point_m.x() == Approx(0.04 * 0.5 / 0.6).margin(1e-3));
+  CHECK(p.point_m.y() == Approx(0.0).margin(1e-6));
+  CHECK(distance_to_frustum(V, p.point_m) < 1e-3);
+  cfg.robot_base_m = {-0.4, 0.0, 0.0};  // robot to the left: the other crossing
+  CHECK(plan_push(line, 0, V, {0, 1}, 0.07, K, cfg).point_m.x() == Approx(-0.04 * 0.5 / 0.6).margin(1e-3));
+}
+
+TEST_CASE("push point: a line missing the frustum is pushed at its point nearest the frustum", "[push]") {
+  Intrinsics K;
+  const ViewFrustum V = frustum_ahead();
+  const Segment3D line{{-0.1, 0.06, 0.5}, {0.1, 0.06, 0.5}, true};  // 6 cm below the axis
+  const PushAction p = plan_push(line, 0, V, {0, 1}, 0.07, K, PushConfig{});
+  CHECK_FALSE(p.crosses_frustum);
+  CHECK(p.point_m.x() == Approx(0.0).margin(0.003));
+  CHECK(p.point_m.y() == Approx(0.06).margin(1e-9));
+}
+
+TEST_CASE("push direction, length and tool axis", "[push]") {
+  Intrinsics K;
+  const Eigen::Vector3d d = push_direction({0.6, -0.8}, K);
+  CHECK(d.norm() == Approx(1.0));
+  CHECK(d.z() == Approx(0.0));
+  CHECK(d.x() == Approx(0.6).margin(1e-6));
+  // Tool at pi/4 to the principal axis, pointing away from the image plane.
+  const Eigen::Vector3d t = tool_axis({0.0, -0.1, 0.6}, PushConfig{});
+  CHECK(t.norm() == Approx(1.0));
+  CHECK(std::acos(t.z()) == Approx(M_PI / 4).margin(1e-9));
+  // d_push: a 100 px wide disc at 0.6 m is 100 * 0.6 / 615 m across.
+  cv::Mat m = cv::Mat::zeros(480, 640, CV_8UC1);
+  cv::circle(m, {320, 240}, 50, 255, cv::FILLED);
+  CHECK(push_distance(m, 0.6, K) == Approx(100 * 0.6 / 615.0).epsilon(0.03));
+}
+
+TEST_CASE("points inside the frustum are at distance 0; distance grows outside", "[frustum]") {
+  const ViewFrustum V = frustum_ahead();
+  CHECK(inside_frustum(V, {0, 0, 0.3}));
+  CHECK(distance_to_frustum(V, {0.0, 0.0, 0.3}) == 0.0);
+  CHECK_FALSE(inside_frustum(V, {0.1, 0, 0.3}));
+  const double d1 = distance_to_frustum(V, {0.05, 0, 0.3}), d2 = distance_to_frustum(V, {0.1, 0, 0.3});
+  CHECK(d1 > 0);
+  CHECK(d2 > d1);
+  CHECK(d1 == Approx(0.05 - 0.02).epsilon(0.05));
+}

@@ -1,0 +1,105 @@
+// Sec. IV-A/IV-B/V-A on analytic scenes: a fruit with a bar across it is
+// found, completed (ellipse, Hypothesis 2) and seen as occluded, with O_f
+// pointing at the bar.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "pipeline/ellipse_completion.hpp"
+#include "pipeline/pipeline.hpp"
+#include "support/raycast.hpp"
+
+using namespace pushview;
+using namespace pushview::test;
+
+namespace {
+
+const cv::Vec3b kOrange{20, 130, 240};
+const cv::Vec3b kBark{62, 78, 96};
+
+RayScene fruit_with_bar(double bar_dy_m, double bar_radius_m) {
+  RayScene s;
+  s.background_z = 1.6;
+  s.ellipsoids.push_back({{0.02, -0.01, 0.62}, {0.038, 0.038, 0.036}, kOrange});
+  // A horizontal branch in front of the fruit, offset vertically.
+  const double y = -0.01 + bar_dy_m * 0.55 / 0.62;
+  s.cylinders.push_back({{-0.25, y, 0.55}, {0.25, y, 0.55}, bar_radius_m, kBark});
+  return s;
+}
+
+cv::Mat whole_fruit_mask(RayScene s) {
+  s.cylinders.clear();
+  const Rendered r = render(s);
+  return r.ids == 0;
+}
+
+}  // namespace
+
+TEST_CASE("a fruit with a bar across it is occluded; O_f points at the bar; completion IoU >= 0.9", "[fruit]") {
+  for (double dy : {0.018, -0.018}) {
+    const RayScene s = fruit_with_bar(dy, 0.012);
+    const Rendered r = render(s);
+    PipelineConfig cfg;
+    EllipseCompletion ellipse(cfg.ellipse);
+    const PipelineResult res = run_pipeline(r.frame, cfg, ellipse);
+    REQUIRE(res.fruit.has_value());
+    CHECK(res.fruit->type == FruitType::Orange);
+    CHECK(res.fruit->occluded);
+    // The bar is below (dy > 0, +v) or above: O_f must point there within 10 degrees.
+    const Eigen::Vector2d expected(0.0, dy > 0 ? 1.0 : -1.0);
+    const double angle = std::acos(std::clamp(res.fruit->view_gradient.dot(expected), -1.0, 1.0)) * 180.0 / M_PI;
+    CHECK(angle < 10.0);
+    const double completion_iou = iou(res.fruit->mask_full, whole_fruit_mask(s));
+    CHECK(completion_iou >= 0.9);
+  }
+}
+
+TEST_CASE("an unoccluded fruit is not occluded and its completion is the fruit itself", "[fruit]") {
+  RayScene s = fruit_with_bar(0.0, 0.01);
+  s.cylinders.clear();
+  const Rendered r = render(s);
+  PipelineConfig cfg;
+  const PipelineResult res = run_pipeline(r.frame, cfg, EllipseCompletion(cfg.ellipse));
+  REQUIRE(res.fruit.has_value());
+  CHECK_FALSE(res.fruit->occluded);
+  CHECK(res.status == Status::NotOccluded);
+  CHECK(iou(res.fruit->mask_full, r.ids == 0) >= 0.95);
+}
+
+TEST_CASE("no fruit-coloured pixels give status no_fruit", "[fruit]") {
+  RayScene s;
+  s.background_z = 1.2;
+  s.cylinders.push_back({{-0.2, 0.0, 0.6}, {0.2, 0.05, 0.6}, 0.01, kBark});
+  const Rendered r = render(s);
+  PipelineConfig cfg;
+  const PipelineResult res = run_pipeline(r.frame, cfg, EllipseCompletion(cfg.ellipse));
+  CHECK(res.status == Status::NoFruit);
+  CHECK_FALSE(res.fruit.has_value());
+  CHECK_FALSE(res.push.has_value());
+}
+
+TEST_CASE("the ellipse fit ignores the boundary shared with an occluder", "[completion]") {
+  // A circle of radius 40 px cut by a bar: the cut edge is next to the
+  // occluder and must not flatten the fit.
+  cv::Mat full = cv::Mat::zeros(200, 200, CV_8UC1);
+  cv::circle(full, {100, 100}, 40, 255, cv::FILLED);
+  cv::Mat occ = cv::Mat::zeros(200, 200, CV_8UC1);
+  cv::rectangle(occ, cv::Rect(0, 105, 200, 30), 255, cv::FILLED);
+  CompletionInput in;
+  in.visible_mask = full & ~occ;
+  in.occluder_mask = occ;
+  in.expected_diameter_px = 80;
+  const CompletionOutput out = EllipseCompletion().complete(in);
+  CHECK(iou(out.full_mask, full) >= 0.93);
+  // Without the occluder information the cut edge is taken as silhouette.
+  in.occluder_mask = cv::Mat();
+  const CompletionOutput naive = EllipseCompletion().complete(in);
+  CHECK(iou(naive.full_mask, full) < iou(out.full_mask, full));
+}
+
+TEST_CASE("an empty visible mask completes to an empty mask", "[completion]") {
+  CompletionInput in;
+  in.visible_mask = cv::Mat::zeros(56, 56, CV_8UC1);
+  const CompletionOutput out = EllipseCompletion().complete(in);
+  CHECK(cv::countNonZero(out.full_mask) == 0);
+}

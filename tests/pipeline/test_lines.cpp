@@ -1,0 +1,96 @@
+// Algorithm 1 on analytic cylinders: 3D segments within 1 cm and 3 degrees,
+// and two branches that cross in the image at different depths come back
+// as two segments.
+#include <catch2/catch.hpp>
+
+#include "pipeline/branch_segmentation.hpp"
+#include "pipeline/hough2d.hpp"
+#include "pipeline/hough3d.hpp"
+#include "support/raycast.hpp"
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+using namespace pushview;
+using namespace pushview::test;
+
+namespace {
+
+const cv::Vec3b kBark{62, 78, 96};
+
+std::vector<Segment3D> detect(const Rendered& r, const PipelineConfig& cfg = {}) {
+  cv::Mat hsv;
+  cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+  const cv::Mat branch = segment_branches(hsv, r.frame.depth_m, cv::Mat(), 3.0, cfg.branch);
+  const auto segs2d = detect_segments_2d(branch, cfg.hough2d);
+  return detect_segments_3d(segs2d, branch, r.frame.depth_m, r.frame.K, cfg.hough3d);
+}
+
+// Index of the detected segment that matches the cylinder axis best, or -1.
+int match(const std::vector<Segment3D>& found, const Cylinder& c, double* dist, double* angle) {
+  int best = -1;
+  *dist = 1e9;
+  for (size_t i = 0; i < found.size(); ++i) {
+    const double d = max_endpoint_distance(found[i], c.a, c.b);
+    if (d < *dist) *dist = d, best = static_cast<int>(i);
+  }
+  if (best >= 0) *angle = line_angle(found[best].p1_m - found[best].p0_m, c.b - c.a) * 180.0 / M_PI;
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("cylinders rendered into depth come back as 3D segments within 1 cm and 3 degrees", "[hough3d]") {
+  RayScene s;
+  s.cylinders.push_back({{-0.20, 0.06, 0.58}, {0.18, -0.08, 0.66}, 0.010, kBark});
+  s.cylinders.push_back({{0.05, -0.22, 0.75}, {0.09, 0.20, 0.70}, 0.012, kBark});
+  const Rendered r = render(s);
+  const auto found = detect(r);
+  REQUIRE(found.size() >= 2);
+  for (const auto& f : found)
+    INFO("found " << f.p0_m.transpose() << " -> " << f.p1_m.transpose());
+  for (const auto& c : s.cylinders) {
+    double dist, angle = 90;
+    REQUIRE(match(found, c, &dist, &angle) >= 0);
+    CHECK(dist < 0.01);
+    CHECK(angle < 3.0);
+  }
+}
+
+TEST_CASE("two branches crossing in the image at different depths are two 3D segments", "[hough3d]") {
+  // Nearly the same image line, 25 cm apart in depth: one 2D segment, two 3D ones.
+  RayScene s;
+  const Eigen::Vector3d a0(-0.15, 0.00, 0.50), a1(0.15, 0.03, 0.50);
+  s.cylinders.push_back({a0, a1, 0.008, kBark});
+  const double k = 0.80 / 0.50;  // the far branch on the same rays, but rotated a little
+  s.cylinders.push_back({Eigen::Vector3d(-0.15 * k, 0.05 * k, 0.80), Eigen::Vector3d(0.15 * k, -0.02 * k, 0.80),
+                         0.012, kBark});
+  const Rendered r = render(s);
+  const auto found = detect(r);
+  int matched = 0;
+  for (const auto& c : s.cylinders) {
+    double dist, angle = 90;
+    if (match(found, c, &dist, &angle) >= 0 && dist < 0.015 && angle < 5.0) ++matched;
+  }
+  CHECK(matched == 2);
+}
+
+TEST_CASE("similar 2D lines are merged, distinct ones kept", "[hough2d]") {
+  std::vector<BranchSegment2D> segs;
+  segs.push_back({{{100, 100}, {300, 110}}, 4});
+  segs.push_back({{{120, 106}, {320, 116}}, 4});  // within rho_th and theta_th of the first
+  segs.push_back({{{100, 300}, {300, 100}}, 4});  // another direction
+  const auto kept = remove_similar_lines(segs, 25, M_PI / 6);
+  REQUIRE(kept.size() == 2);
+  // The merged one covers both extents.
+  const double len = (kept[0].seg.p1_px - kept[0].seg.p0_px).norm();
+  CHECK(len > 215);
+}
+
+TEST_CASE("the rotation of Algorithm 1 takes the plane normal onto z", "[hough3d]") {
+  for (const Eigen::Vector3d n : {Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(1, 0, 0)}) {
+    const Eigen::Matrix3d R = rotation_normal_to_z(n.normalized());
+    CHECK((R * n.normalized() - Eigen::Vector3d::UnitZ()).norm() < 1e-9);
+    CHECK(std::abs(R.determinant() - 1.0) < 1e-9);
+  }
+}
