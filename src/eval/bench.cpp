@@ -292,6 +292,7 @@ BenchRun run_bench(const BenchOptions& opt, const EstimatorFactory& make_estimat
     rep.scenes = run.scenes;
     rep.meta = nlohmann::json::parse(bench_metrics_json(run, opt));
     rep.meta.erase("per_scene");
+    rep.time_split_s = time_split(run.times);
     run.report_path = (fs::path(opt.out_dir) / "report.html").string();
     write_file_atomic(run.report_path, report_html(rep));
     run.times.report_html = seconds_since(t0);

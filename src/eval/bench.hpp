@@ -38,6 +38,10 @@ struct BenchTimes {
   double wall_total = 0;
 };
 
+// The split in a fixed order with readable names: each part, then the
+// totals "pipeline", "metrics", "rendering" and "files" (thread seconds).
+std::vector<std::pair<std::string, double>> time_split(const BenchTimes& t);
+
 struct BenchRun {
   std::vector<SceneScore> scenes;  // in dataset order
   Summary summary;

@@ -11,30 +11,16 @@
 
 namespace pushview {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;  // keeps the keys in the order written
 
 namespace {
 
 double r3(double x) { return std::round(x * 1000.0) / 1000.0; }
 
-json time_split(const BenchTimes& t) {
-  return {{"comment",
-           "seconds; *_cpu are sums over worker threads (scene loading, pipeline, metrics, result files, 2D "
-           "overlays); the others are wall time on the calling thread (VTK: push simulation, 3D views, charts) "
-           "and the report; parallel_wall covers the parallel stage with the VTK work overlapping it"},
-          {"load_cpu", r3(t.load_cpu)},
-          {"pipeline_cpu", r3(t.pipeline_cpu)},
-          {"pipeline_alt_cpu", r3(t.pipeline_alt_cpu)},
-          {"metrics_cpu", r3(t.metrics_cpu)},
-          {"write_results_cpu", r3(t.write_cpu)},
-          {"overlay_cpu", r3(t.overlay_cpu)},
-          {"parallel_wall", r3(t.parallel_wall)},
-          {"push_sim", r3(t.push_sim)},
-          {"view3d", r3(t.view3d)},
-          {"charts", r3(t.charts)},
-          {"report_html", r3(t.report_html)},
-          {"outputs", r3(t.outputs)},
-          {"wall_total", r3(t.wall_total)}};
+json time_split_json(const BenchTimes& t) {
+  json j = json::object();
+  for (const auto& [k, v] : time_split(t)) j[k] = r3(v);
+  return j;
 }
 
 std::string csv_field(const std::string& s) {
@@ -53,10 +39,30 @@ std::string csv_num(const std::optional<double>& v) {
 
 }  // namespace
 
+std::vector<std::pair<std::string, double>> time_split(const BenchTimes& t) {
+  return {{"load_scenes", t.load_cpu},
+          {"pipeline", t.pipeline_cpu},
+          {"pipeline_also_completion", t.pipeline_alt_cpu},
+          {"metrics", t.metrics_cpu},
+          {"push_sim", t.push_sim},
+          {"write_results", t.write_cpu},
+          {"overlays_2d", t.overlay_cpu},
+          {"views_3d", t.view3d},
+          {"charts", t.charts},
+          {"report_html", t.report_html},
+          {"metrics_files", t.outputs},
+          {"total_pipeline", t.pipeline_cpu + t.pipeline_alt_cpu},
+          {"total_metrics", t.metrics_cpu + t.push_sim},
+          {"total_rendering", t.overlay_cpu + t.view3d + t.charts + t.report_html},
+          {"total_files", t.load_cpu + t.write_cpu + t.outputs},
+          {"parallel_stage_wall", t.parallel_wall},
+          {"wall_total", t.wall_total}};
+}
+
 std::string bench_metrics_json(const BenchRun& run, const BenchOptions& opt) {
   json j;
   j["format"] = "pushview-metrics/1";
-  j["summary"] = summary_to_json(run.summary);
+  j["summary"] = json::parse(summary_to_json(run.summary).dump());
   int failed = 0;
   for (const auto& s : run.scenes) failed += s.error.empty() ? 0 : 1;
   j["scenes_total"] = run.scenes.size();
@@ -87,12 +93,15 @@ std::string bench_metrics_json(const BenchRun& run, const BenchOptions& opt) {
                   {"by_visible_fraction", bins}});
   }
   j["estimators"] = es;
-  j["time_split_s"] = time_split(run.times);
+  j["time_split_s"] = time_split_json(run.times);
+  j["time_split_note"] =
+      "seconds; parallel parts (load_scenes, pipeline, metrics, write_results, overlays_2d) are summed over the "
+      "worker threads; push_sim, views_3d and charts (VTK) run on the calling thread while the workers go on";
   j["config"] = json::parse(run_config_to_json(opt.config));
   j["versions"] = versions_json();
   j["machine"] = machine_json();
   json per = json::array();
-  for (const auto& s : run.scenes) per.push_back(scene_to_json(s));
+  for (const auto& s : run.scenes) per.push_back(json::parse(scene_to_json(s).dump()));
   j["per_scene"] = per;
   return j.dump(2) + "\n";
 }

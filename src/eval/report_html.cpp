@@ -92,12 +92,12 @@ void timing_section(std::ostringstream& o, const ReportInput& in) {
        "<table class=\"sortable\"><thead><tr><th>stage</th><th>ms</th></tr></thead><tbody>";
   for (const auto& [k, v] : in.mean_timings_ms) o << "<tr><td>" << escape(k) << "</td>" << td(v, 2) << "</tr>";
   o << "</tbody></table></div>";
-  if (in.meta.contains("time_split_s") && in.meta["time_split_s"].is_object()) {
+  if (!in.time_split_s.empty()) {
     o << "<div><h3>Bench, seconds</h3><table><thead><tr><th>part</th><th>s</th></tr></thead><tbody>";
-    for (auto it = in.meta["time_split_s"].begin(); it != in.meta["time_split_s"].end(); ++it)
-      if (it->is_number()) o << "<tr><td>" << escape(it.key()) << "</td>" << td(it->get<double>(), 2) << "</tr>";
-    o << "</tbody></table><p class=\"muted\" style=\"max-width:420px\">"
-      << escape(in.meta["time_split_s"].value("comment", "")) << "</p></div>";
+    for (const auto& [k, v] : in.time_split_s) o << "<tr><td>" << escape(k) << "</td>" << td(v, 2) << "</tr>";
+    o << "</tbody></table><p class=\"muted\" style=\"max-width:440px\">Thread seconds: the parallel parts are "
+         "summed over the worker threads, VTK work (push simulation, 3D views, charts) runs on the calling thread "
+         "while the workers go on.</p></div>";
   }
   o << "</div>";
 }
@@ -244,8 +244,8 @@ std::string report_html(const ReportInput& in) {
        "<span><i class=\"sw\" style=\"background:#ff8c00\"></i>O<sub>f</sub> from the completed centre</span>"
        "<span><i class=\"sw\" style=\"background:#00ffff\"></i>2D lines</span>"
        "<span><i class=\"sw\" style=\"background:#f00\"></i>push point and direction</span>"
-       " &middot; 3D: detected lines yellow, within d<sub>V</sub> blue, chosen green, push red, ground-truth "
-       "branch axes</div>";
+       "<span>3D view: detected lines yellow, within d<sub>V</sub> blue, chosen green, push red, ground-truth "
+       "branch axes grey</span></div>";
   for (size_t i = 0; i < in.scenes.size(); ++i) {
     const SceneScore& s = in.scenes[i];
     const SceneImages* im = i < in.images.size() ? &in.images[i] : nullptr;

@@ -32,6 +32,7 @@ struct ReportInput {
   std::vector<SceneScore> scenes;
   std::vector<SceneImages> images;  // parallel to scenes (may be shorter)
   std::vector<std::pair<std::string, double>> mean_timings_ms;
+  std::vector<std::pair<std::string, double>> time_split_s;  // bench parts, seconds
   ReportPlots plots;
   nlohmann::json meta;  // {"versions":..., "machine":..., "time_split_s":..., "config": ...}
 };

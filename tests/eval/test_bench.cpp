@@ -143,7 +143,8 @@ TEST_CASE("bench runs every scene, records failures and writes the outputs", "[b
   CHECK(j.contains("config"));
   CHECK(j["versions"].contains("opencv"));
   CHECK(j["machine"].contains("cpu_model"));
-  CHECK(j["time_split_s"].contains("pipeline_cpu"));
+  CHECK(j["time_split_s"].contains("total_pipeline"));
+  CHECK(j["time_split_s"].contains("total_rendering"));
 
   const std::string csv = slurp(root / "out" / "metrics.csv");
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
