@@ -72,15 +72,15 @@ Ptr<vtkChartXY> make_chart(const std::string& title, const std::string& xlabel, 
 
 // Draws the chart on a white background and reads the image back.
 cv::Mat draw(vtkChartXY* chart, int width, int height) {
-  OffscreenWindow win(width, height);
+  ReusedWindow win(width, height);
   auto actor = Ptr<vtkContextActor>::New();
   actor->GetScene()->AddItem(chart);
   auto ren = Ptr<vtkRenderer>::New();
   ren->SetBackground(1.0, 1.0, 1.0);
   ren->AddActor(actor);
-  win.window()->AddRenderer(ren);
-  win.render();
-  return win.read_bgr();
+  win->window()->AddRenderer(ren);
+  win->render();
+  return win->read_bgr();
 }
 
 // Extra room above the data, as a fraction of the data range, so that the

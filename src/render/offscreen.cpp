@@ -27,6 +27,8 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkRendererCollection.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 
@@ -177,6 +179,49 @@ cv::Mat OffscreenWindow::read_zbuffer() const {
 
 int OffscreenWindow::width() const { return impl_->w; }
 int OffscreenWindow::height() const { return impl_->h; }
+
+// ---- per-thread reuse -------------------------------------------------------
+namespace {
+struct CachedWindow {
+  std::unique_ptr<OffscreenWindow> win;
+  bool busy = false;
+  unsigned long last_use = 0;
+};
+constexpr size_t kMaxCachedWindows = 3;  // per thread
+thread_local std::vector<CachedWindow> t_cache;
+thread_local unsigned long t_clock = 0;
+}  // namespace
+
+ReusedWindow::ReusedWindow(int width, int height) : win_(nullptr) {
+  for (auto& c : t_cache)
+    if (!c.busy && c.win->width() == width && c.win->height() == height) {
+      c.busy = true;
+      c.last_use = ++t_clock;
+      win_ = c.win.get();
+      return;
+    }
+  if (t_cache.size() >= kMaxCachedWindows) {  // drop the least recently used idle one
+    auto lru = t_cache.end();
+    for (auto it = t_cache.begin(); it != t_cache.end(); ++it)
+      if (!it->busy && (lru == t_cache.end() || it->last_use < lru->last_use)) lru = it;
+    if (lru != t_cache.end()) t_cache.erase(lru);
+  }
+  CachedWindow c;
+  c.win = std::make_unique<OffscreenWindow>(width, height);
+  c.busy = true;
+  c.last_use = ++t_clock;
+  win_ = c.win.get();
+  t_cache.push_back(std::move(c));
+}
+
+ReusedWindow::~ReusedWindow() {
+  vtkRenderWindow* w = win_->window();
+  // RemoveRenderer releases each renderer's GL resources on our context.
+  while (vtkRenderer* r = w->GetRenderers()->GetFirstRenderer()) w->RemoveRenderer(r);
+  w->SetNumberOfLayers(1);
+  for (auto& c : t_cache)
+    if (c.win.get() == win_) c.busy = false;
+}
 
 std::string encode_png(const cv::Mat& bgr) {
   std::vector<unsigned char> bytes;

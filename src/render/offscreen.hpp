@@ -35,6 +35,23 @@ class OffscreenWindow {  // one per thread; never shared between threads
   std::unique_ptr<Impl> impl_;
 };
 
+// A window of this size taken from a small per-thread cache and handed back
+// when this object goes: reusing the GL context keeps VTK's compiled shaders
+// (a later frame then costs about a third of a fresh window's). It starts
+// with no renderers and one layer; the destructor removes what was added.
+class ReusedWindow {
+ public:
+  ReusedWindow(int width, int height);
+  ~ReusedWindow();
+  ReusedWindow(const ReusedWindow&) = delete;
+  ReusedWindow& operator=(const ReusedWindow&) = delete;
+  OffscreenWindow& operator*() { return *win_; }
+  OffscreenWindow* operator->() { return win_; }
+
+ private:
+  OffscreenWindow* win_;
+};
+
 // PNG bytes of a CV_8UC3 BGR (or CV_8UC1) image, e.g. for data URIs.
 // Throws std::runtime_error when encoding fails.
 std::string encode_png(const cv::Mat& bgr);

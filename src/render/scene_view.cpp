@@ -202,7 +202,7 @@ cv::Mat render_scene_view(const Frame& frame, const PipelineResult& result,
   if (frame.bgr.empty() || frame.depth_m.empty() || frame.bgr.size() != frame.depth_m.size() ||
       frame.bgr.type() != CV_8UC3 || frame.depth_m.type() != CV_32FC1 || !frame.K.valid())
     throw std::invalid_argument("render_scene_view: the frame needs BGR and depth of one size and a valid camera");
-  OffscreenWindow win(width, height);
+  ReusedWindow win(width, height);
   // Layer 0: the cloud, the camera glyph and the translucent frustum. Layer 1
   // (depth cleared, same camera): lines, push and ground-truth axes, drawn over
   // the cloud, since detected lines lie on the branch axes, inside the bark.
@@ -210,9 +210,9 @@ cv::Mat render_scene_view(const Frame& frame, const PipelineResult& result,
   ren->SetBackground(0.10, 0.11, 0.14);
   over->SetLayer(1);
   over->SetActiveCamera(ren->GetActiveCamera());
-  win.window()->SetNumberOfLayers(2);
-  win.window()->AddRenderer(ren);
-  win.window()->AddRenderer(over);
+  win->window()->SetNumberOfLayers(2);
+  win->window()->AddRenderer(ren);
+  win->window()->AddRenderer(over);
 
   Vector3d centroid;
   ren->AddActor(cloud_actor(frame, &centroid));
@@ -246,8 +246,8 @@ cv::Mat render_scene_view(const Frame& frame, const PipelineResult& result,
   if (b1[0] <= b1[1])
     for (int i = 0; i < 3; ++i) b0[2 * i] = std::min(b0[2 * i], b1[2 * i]), b0[2 * i + 1] = std::max(b0[2 * i + 1], b1[2 * i + 1]);
   ren->ResetCameraClippingRange(b0);
-  win.render();
-  return win.read_bgr();
+  win->render();
+  return win->read_bgr();
 }
 
 }  // namespace pushview::render

@@ -121,3 +121,25 @@ TEST_CASE("encode_png round-trips") {
   CHECK(cv::norm(back, img, cv::NORM_INF) == 0);
   CHECK_THROWS(pushview::render::encode_png(cv::Mat()));
 }
+
+TEST_CASE("ReusedWindow hands back a cleared window of the same size") {
+  unsetenv("DISPLAY");
+  OffscreenWindow* first = nullptr;
+  {
+    pushview::render::ReusedWindow w(72, 40);
+    first = &*w;
+    add_sphere_scene(*w);
+    w->window()->SetNumberOfLayers(2);
+    w->render();
+    CHECK(w->read_bgr().at<cv::Vec3b>(20, 36) == cv::Vec3b(0, 0, 255));
+    pushview::render::ReusedWindow nested(72, 40);  // in use: a second window
+    CHECK(&*nested != first);
+  }
+  pushview::render::ReusedWindow again(72, 40);
+  CHECK(&*again == first);
+  CHECK(again->window()->GetRenderers()->GetNumberOfItems() == 0);
+  CHECK(again->window()->GetNumberOfLayers() == 1);
+  add_sphere_scene(*again);
+  again->render();
+  CHECK(again->read_bgr().at<cv::Vec3b>(20, 36) == cv::Vec3b(0, 0, 255));
+}
