@@ -1,11 +1,11 @@
 # pushview_sim: procedural orchard scenes (`synth`) and the push simulator (`push-sim`).
+# Renders through pushview_render's OffscreenWindow (OSMesa); VTK stays out of the public headers
+# (synth.hpp, push_sim.hpp, scene_model.hpp, tree_builder.hpp).
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2)
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(SIM_SOURCES)
-  add_library(pushview_sim STATIC ${SIM_SOURCES})
-  target_include_directories(pushview_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(pushview_sim PUBLIC pushview_eval pushview_render)
-  target_compile_options(pushview_sim PRIVATE ${PUSHVIEW_WARNINGS})
-else()
-  add_library(pushview_sim INTERFACE)
-  target_include_directories(pushview_sim INTERFACE ${PROJECT_SOURCE_DIR}/src)
-endif()
+add_library(pushview_sim STATIC ${SIM_SOURCES})
+target_include_directories(pushview_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(pushview_sim PUBLIC pushview_eval pushview_render nlohmann_json::nlohmann_json
+                      PRIVATE ${VTK_LIBRARIES})
+target_compile_options(pushview_sim PRIVATE ${PUSHVIEW_WARNINGS})
+vtk_module_autoinit(TARGETS pushview_sim MODULES ${VTK_LIBRARIES})

@@ -1,0 +1,82 @@
+// Push simulator (see push_sim.hpp).
+#include "sim/push_sim.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <Eigen/Geometry>
+
+#include "eval/input_error.hpp"
+#include "sim/ground_truth.hpp"
+#include "sim/scene_renderer.hpp"
+#include "sim/synth.hpp"
+
+namespace pushview::sim {
+
+PushOutcome simulate_push(const SceneModel& m, const Eigen::Vector3d& point, const Eigen::Vector3d& dir,
+                          double distance, SceneModel* pushed) {
+  using V = Eigen::Vector3d;
+  if (!point.allFinite()) throw InputError("--point", "push point is not finite");
+  if (!dir.allFinite() || dir.norm() < 1e-12) throw InputError("--direction", "push direction must be non-zero");
+  if (!std::isfinite(distance) || distance < 0) throw InputError("--distance", "push distance must be >= 0");
+  SceneRenderer& r = thread_renderer(m.camera.width, m.camera.height);
+  PushOutcome out;
+  out.before = target_visible_fraction(m, r);
+  SceneModel moved = m;
+  // The branch touched: the nearest surface among axes within radius + reach.
+  int best = -1;
+  double best_gap = 1e9;
+  V contact = V::Zero();
+  for (size_t i = 0; i < m.branches.size(); ++i) {
+    const auto& b = m.branches[i];
+    const V ab = b.p1 - b.p0;
+    const double L2 = ab.squaredNorm();
+    const double t = L2 > 0 ? std::clamp((point - b.p0).dot(ab) / L2, 0.0, 1.0) : 0.0;
+    const V q = b.p0 + t * ab;
+    const double d = (point - q).norm();
+    if (d <= b.radius + kPushReachM && d - b.radius < best_gap) best_gap = d - b.radius, best = int(i), contact = q;
+  }
+  if (best >= 0) {
+    const auto& b = m.branches[best];
+    out.branch_id = b.id;
+    const V arm = contact - b.p0;
+    const V d = dir.normalized();
+    if (arm.norm() > 1e-4) {
+      const V a = arm.normalized();
+      const V perp = d - d.dot(a) * a;
+      if (perp.norm() > 1e-6) {
+        const double s = distance * perp.norm();  // the push along the circle the contact can follow
+        double phi = std::asin(std::min(1.0, s / arm.norm()));
+        phi = std::min(phi, kMaxPushAngleDeg * 3.14159265358979323846 / 180.0);
+        const V axis = a.cross(perp.normalized()).normalized();
+        rotate_subtree(moved, best, Eigen::AngleAxisd(phi, axis).toRotationMatrix(), b.p0);
+        out.angle_deg = phi * 180.0 / 3.14159265358979323846;
+      }
+    }
+  }
+  out.after = out.angle_deg > 0 ? target_visible_fraction(moved, r) : out.before;
+  if (pushed) *pushed = std::move(moved);
+  return out;
+}
+
+PushOutcome simulate_push(const Scene& scene, const Eigen::Vector3d& point, const Eigen::Vector3d& dir,
+                          double distance, const std::string& out_dir) {
+  const std::string file = (std::filesystem::path(scene.dir) / "scene.json").string();
+  if (scene.push_model_json.empty()) throw InputError(file, "no push_model: the scene cannot be re-rendered");
+  SceneModel m;
+  try {
+    m = model_from_json(scene.push_model_json);
+  } catch (const std::exception& e) {
+    throw InputError(file, e.what());
+  }
+  SceneModel moved;
+  const PushOutcome out = simulate_push(m, point, dir, distance, &moved);
+  if (!out_dir.empty()) {
+    const std::string id = std::filesystem::path(out_dir).filename().string();
+    write_synth_scene(render_scene(moved, id.empty() ? scene.id + "_pushed" : id), moved, out_dir);
+  }
+  return out;
+}
+
+}  // namespace pushview::sim

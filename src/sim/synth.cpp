@@ -1,0 +1,115 @@
+// Scene synthesis (see synth.hpp).
+#include "sim/synth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "eval/atomic_write.hpp"
+#include "eval/input_error.hpp"
+#include "eval/scene_io.hpp"
+#include "sim/depth_noise.hpp"
+#include "sim/ground_truth.hpp"
+#include "sim/lighting.hpp"
+#include "sim/rng.hpp"
+#include "sim/scene_renderer.hpp"
+#include "sim/sensor.hpp"
+
+namespace pushview::sim {
+
+SceneModel choose_model(const SynthParams& p, SynthInfo* info) {
+  const Band band = level_band(p.level);
+  lighting_preset(p.lighting);  // validates the name
+  SceneRenderer& r = thread_renderer(p.camera.width, p.camera.height);
+  Rng rng(Rng::mix(p.seed, 0xBA9D));
+  const double want = rng.uniform(band.lo + 0.03, band.hi - 0.03);
+  double cover = 1.0 - want;
+  SceneModel best;
+  double best_err = 1e9, best_vf = 0;
+  int a = 0;
+  for (; a < kMaxAttempts; ++a) {
+    SceneModel m = model_from_json(model_to_json(build_model(p, a, cover)));  // as stored
+    const double vf = target_visible_fraction(m, r);
+    const double err = vf < band.lo ? band.lo - vf : vf > band.hi ? vf - band.hi : 0.0;
+    if (err < best_err) best_err = err, best = std::move(m), best_vf = vf;
+    if (err == 0.0) break;
+    // Too visible: hide more next time; too hidden: less.
+    cover = std::clamp(cover + 0.7 * (vf - want), 0.0, 0.9);
+  }
+  if (info) *info = {std::min(a + 1, kMaxAttempts), best_err == 0.0, best_vf};
+  return best;
+}
+
+Scene render_scene(const SceneModel& m, const std::string& id) {
+  SceneRenderer& r = thread_renderer(m.camera.width, m.camera.height);
+  const LightingPreset L = lighting_preset(m.lighting);
+  const IdRender all = r.ids(m);
+  const GroundTruth gt = ground_truth(m, all, r);
+  Scene s;
+  s.id = id;
+  s.camera = m.camera;
+  s.lighting = m.lighting;
+  s.bgr = apply_color_sensor(r.color(m), L, m.exposure_jitter, m.sensor_seed);
+  s.depth_raw = simulate_depth(all.z_m, m.camera, m.sensor_seed);
+  for (size_t i = 0; i < m.fruits.size(); ++i) {
+    const Fruit& f = m.fruits[i];
+    SceneFruit sf;
+    sf.id = f.id;
+    sf.type = f.type;
+    sf.target = f.target;
+    sf.center_m = f.center;
+    sf.radii_m = f.radii;
+    sf.rotation = f.rotation;
+    sf.mask_full_file = "fruit_" + std::to_string(f.id) + "_full.png";
+    sf.mask_visible_file = "fruit_" + std::to_string(f.id) + "_visible.png";
+    sf.visible_fraction = gt.visible_fraction[i];
+    sf.mask_full = gt.full[i];
+    sf.mask_visible = gt.visible[i];
+    s.fruits.push_back(sf);
+  }
+  for (size_t i = 0; i < m.branches.size(); ++i) {
+    const BranchSeg& b = m.branches[i];
+    SceneBranch sb;
+    sb.id = b.id;
+    sb.p0_m = b.p0;
+    sb.p1_m = b.p1;
+    sb.radius_m = b.radius;
+    sb.visible_px = gt.branch_visible_px[i];
+    sb.occludes_target = gt.occludes_target[i];
+    s.branches.push_back(sb);
+  }
+  s.push_model_json = model_to_json(m);
+  return s;
+}
+
+Scene synthesize(const SynthParams& p, const std::string& id, SynthInfo* info) {
+  return render_scene(choose_model(p, info), id);
+}
+
+void write_synth_scene(const Scene& s, const SceneModel& m, const std::string& dir) {
+  save_scene(s, dir);
+  namespace fs = std::filesystem;
+  const std::vector<int> png9{cv::IMWRITE_PNG_COMPRESSION, 9};
+  auto recompress = [&](const std::string& name, const cv::Mat& img) {
+    std::vector<uchar> bytes;
+    if (!cv::imencode(".png", img, bytes, png9)) throw InputError((fs::path(dir) / name).string(), "PNG encoding failed");
+    write_file_atomic((fs::path(dir) / name).string(), std::string(bytes.begin(), bytes.end()));
+  };
+  recompress(s.rgb_file, s.bgr);
+  recompress(s.depth_file, s.depth_raw);
+  nlohmann::json j = nlohmann::json::parse(scene_to_json(s));
+  j["source"] = {{"generator", kGeneratorName}, {"seed", m.seed}, {"version", kGeneratorVersion},
+                 {"fruit", m.fruit_type}, {"level", m.level}, {"attempt", m.attempt}};
+  // Readable annotation, compact push_model (one line): splice it in.
+  j["push_model"] = "@PUSH_MODEL@";
+  std::string text = j.dump(2);
+  const std::string mark = "\"@PUSH_MODEL@\"";
+  text.replace(text.find(mark), mark.size(), nlohmann::json::parse(s.push_model_json).dump());
+  write_file_atomic((fs::path(dir) / "scene.json").string(), text + "\n");
+}
+
+}  // namespace pushview::sim

@@ -1,0 +1,37 @@
+// `pushview synth`: procedural annotated scenes (issue 3, items 2-3). A scene
+// is rebuilt until the target's measured visible fraction falls in its
+// occlusion level's band, then rendered (colour with sensor effects, D435
+// depth), annotated from the ID passes and written as `pushview-scene/1`
+// with a `push_model` (the full SceneModel) and a `source` object.
+#pragma once
+
+#include <string>
+
+#include "eval/scene.hpp"
+#include "sim/scene_model.hpp"
+#include "sim/tree_builder.hpp"
+
+namespace pushview::sim {
+
+struct SynthInfo {
+  int attempts = 0;
+  bool in_band = false;
+  double visible_fraction = 0.0;
+};
+
+// The model whose target visible fraction lies in the level's band (or the
+// closest of kMaxAttempts attempts).
+inline constexpr int kMaxAttempts = 40;
+SceneModel choose_model(const SynthParams& p, SynthInfo* info = nullptr);
+
+// Renders and annotates a model: images and masks in memory, push_model set.
+Scene render_scene(const SceneModel& m, const std::string& id);
+
+// choose_model + render_scene.
+Scene synthesize(const SynthParams& p, const std::string& id, SynthInfo* info = nullptr);
+
+// save_scene, then scene.json again with the `source` object
+// {generator, seed, version} added, and rgb/depth recompressed (PNG level 9).
+void write_synth_scene(const Scene& s, const SceneModel& m, const std::string& dir);
+
+}  // namespace pushview::sim

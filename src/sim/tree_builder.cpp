@@ -1,0 +1,475 @@
+// Procedural orchard tree (see tree_builder.hpp). Sizes follow real orchards
+// seen from 0.4-0.9 m by a RealSense D435: fruit 6-8 cm, branches 5-15 mm in
+// radius (limbs up to 20 mm), leaves 5-11 cm, foliage of the next row 2-6 m
+// away. Branches are chains of straight segments, each hanging on the one
+// before it, side twigs hang on the segment they grow from, every leaf and
+// fruit on the segment nearest its stem, so that a push moves what it should.
+#include "sim/tree_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "sim/lighting.hpp"
+#include "sim/rng.hpp"
+
+namespace pushview::sim {
+namespace {
+using V = Eigen::Vector3d;
+constexpr double kPi = 3.14159265358979323846;
+
+double seg_point_dist(const V& a, const V& b, const V& p, V* closest = nullptr) {
+  const V ab = b - a;
+  const double L2 = ab.squaredNorm();
+  double t = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
+  const V q = a + t * ab;
+  if (closest) *closest = q;
+  return (p - q).norm();
+}
+
+V any_perp(const V& d) {
+  V a = std::abs(d.x()) < 0.9 ? V::UnitX() : V::UnitY();
+  return d.cross(a).normalized();
+}
+
+struct Builder {
+  const SynthParams& P;
+  Rng rng;
+  SceneModel m;
+  V c = V::Zero();  // target centre
+  double rf = 0.038;  // target mean radius
+  double R_px = 40;   // target image radius
+  Eigen::Vector2d c_px;
+
+  Builder(const SynthParams& p, uint64_t s) : P(p), rng(s) {}
+
+  V bark() {
+    const double g = rng.uniform(0.85, 1.15);
+    const bool grey = rng.chance(0.35);
+    V b = grey ? V(0.46, 0.43, 0.38) : V(0.44, 0.35, 0.27);
+    return (b * g + V(rng.normal(0, 0.015), rng.normal(0, 0.015), rng.normal(0, 0.015))).cwiseMax(0.05);
+  }
+
+  // Nearest approach of a segment (with radius r) to any fruit surface > margin.
+  bool clear_of_fruits(const V& a, const V& b, double r, double margin = 0.004) const {
+    for (const auto& f : m.fruits)
+      if (seg_point_dist(a, b, f.center) < f.radii.maxCoeff() + r + margin) return false;
+    return true;
+  }
+  // Whether a segment would be drawn over the target's disc and lie in front of it.
+  bool over_target(const V& a, const V& b, double r) const {
+    for (int k = 0; k <= 8; ++k) {
+      const V p = a + (b - a) * (k / 8.0);
+      if (p.z() < 0.05 || p.z() > c.z()) continue;
+      const Eigen::Vector2d q = project_px(m.camera, p);
+      if ((q - c_px).norm() < R_px + r * m.camera.fx / p.z() + 4) return true;
+    }
+    return false;
+  }
+
+  int add_seg(int parent, const V& p0, const V& p1, double r, const V& rgb, double v0) {
+    BranchSeg s;
+    s.id = int(m.branches.size()) + 1;
+    s.parent = parent;
+    s.p0 = p0;
+    s.p1 = p1;
+    s.radius = r;
+    s.bark_rgb = rgb;
+    s.tex_v0 = v0;
+    m.branches.push_back(s);
+    return int(m.branches.size()) - 1;
+  }
+
+  // Points of a gently curved polyline through `through` (t = 0) along d,
+  // bent by kappa (1/m) towards n, from t0 < 0 to t1 > 0 in nseg pieces.
+  static std::vector<V> curve(const V& through, const V& d, const V& n, double kappa,
+                              double t0, double t1, int nseg) {
+    std::vector<V> pts;
+    for (int k = 0; k <= nseg; ++k) {
+      const double t = t0 + (t1 - t0) * k / nseg;
+      pts.push_back(through + d * t + n * (0.5 * kappa * t * t));
+    }
+    return pts;
+  }
+
+  // Adds a chain of segments along pts (base first). Returns segment indices;
+  // empty when `check` is set and a segment would touch a fruit.
+  std::vector<int> add_chain(int parent, const std::vector<V>& pts, double r0, double r1,
+                             bool check_fruits, bool avoid_target_front) {
+    const int n = int(pts.size()) - 1;
+    std::vector<double> radii;
+    for (int k = 0; k < n; ++k) radii.push_back(std::max(0.003, r0 + (r1 - r0) * k / std::max(1, n - 1)));
+    for (int k = 0; k < n; ++k) {
+      if (check_fruits && !clear_of_fruits(pts[k], pts[k + 1], radii[k])) return {};
+      if (avoid_target_front && over_target(pts[k], pts[k + 1], radii[k])) return {};
+    }
+    const V rgb = bark();
+    std::vector<int> ids;
+    double v = rng.uniform(0, 10);
+    int par = parent;
+    for (int k = 0; k < n; ++k) {
+      const V shade = rgb * rng.uniform(0.93, 1.07);
+      par = add_seg(par, pts[k], pts[k + 1], radii[k], shade, v);
+      v += (pts[k + 1] - pts[k]).norm();
+      ids.push_back(par);
+    }
+    return ids;
+  }
+
+  V leaf_rgb() {
+    static const V citrus[] = {{0.11, 0.25, 0.07}, {0.14, 0.3, 0.08}, {0.09, 0.21, 0.06}, {0.18, 0.34, 0.1}};
+    static const V apple[] = {{0.2, 0.36, 0.11}, {0.16, 0.31, 0.09}, {0.25, 0.42, 0.14}, {0.13, 0.27, 0.08}};
+    const V* pal = P.fruit == "apple" ? apple : citrus;
+    V g = pal[rng.integer(0, 3)] * rng.uniform(0.8, 1.2);
+    if (rng.chance(0.06)) g = V(0.36, 0.42, 0.14) * rng.uniform(0.85, 1.1);  // old / yellowing
+    g += V(rng.normal(0, 0.012), rng.normal(0, 0.015), rng.normal(0, 0.01));
+    return g.cwiseMax(0.03);
+  }
+
+  bool leaf_ok(const Leaf& l, bool allow_front) const {
+    const V mid = l.base + l.axis * (0.5 * l.length), tip = l.base + l.axis * l.length;
+    for (const auto& f : m.fruits) {
+      const double rr = f.radii.maxCoeff() + 0.006;
+      if ((mid - f.center).norm() < rr + 0.5 * l.width || (tip - f.center).norm() < rr ||
+          (l.base - f.center).norm() < rr)
+        return false;
+    }
+    if (mid.z() < 0.12) return false;
+    if (!allow_front && mid.z() < c.z()) {
+      const double reach = 0.55 * l.length * m.camera.fx / mid.z();
+      if ((project_px(m.camera, mid) - c_px).norm() < R_px + reach) return false;
+    }
+    return true;
+  }
+
+  Leaf make_leaf(int parent, const V& base, const V& axis_hint) {
+    Leaf l;
+    l.parent = parent;
+    l.base = base;
+    const bool citrus = P.fruit != "apple";
+    l.length = rng.uniform(0.055, 0.1) * (citrus ? 1.05 : 1.0);
+    l.width = l.length * rng.uniform(citrus ? 0.36 : 0.42, citrus ? 0.5 : 0.58);
+    l.axis = (axis_hint.normalized() + V(rng.normal(0, 0.35), rng.normal(0, 0.35), rng.normal(0, 0.35))).normalized();
+    V n = V(rng.normal(0, 0.6), -1.0 + rng.normal(0, 0.4), -0.6 + rng.normal(0, 0.6));
+    n = (n - n.dot(l.axis) * l.axis);
+    if (n.norm() < 1e-6) n = any_perp(l.axis);
+    l.normal = n.normalized();
+    l.fold = rng.uniform(0.05, 0.45);
+    l.curl = rng.uniform(-0.3, 0.6);
+    l.rgb = leaf_rgb();
+    return l;
+  }
+
+  // Leaf clusters along a segment: nodes every few cm, 1-3 leaves per node,
+  // pointing outwards and towards the tip, plus a rosette at the free end.
+  void leaves_on(int seg, double density, bool tip_rosette) {
+    const BranchSeg s = m.branches[seg];
+    const V d = (s.p1 - s.p0);
+    const double L = d.norm();
+    if (L < 1e-6) return;
+    const V u = d / L;
+    for (double t = rng.uniform(0.02, 0.06); t < L; t += rng.uniform(0.035, 0.07) / density) {
+      const int k = rng.integer(1, 3);
+      for (int i = 0; i < k; ++i) {
+        const double a = rng.uniform(0, 2 * kPi);
+        const V e1 = any_perp(u), e2 = u.cross(e1);
+        const V out = std::cos(a) * e1 + std::sin(a) * e2;
+        const V base = s.p0 + u * t + out * s.radius;
+        Leaf l = make_leaf(seg, base, out + u * rng.uniform(0.3, 1.0));
+        if (leaf_ok(l, rng.chance(0.1))) m.leaves.push_back(l);
+      }
+    }
+    if (tip_rosette) {
+      const int k = rng.integer(3, 6);
+      for (int i = 0; i < k; ++i) {
+        const double a = 2 * kPi * i / k + rng.uniform(-0.3, 0.3);
+        const V e1 = any_perp(u), e2 = u.cross(e1);
+        const V out = std::cos(a) * e1 + std::sin(a) * e2;
+        Leaf l = make_leaf(seg, s.p1, out * 0.8 + u * rng.uniform(0.4, 1.0));
+        if (leaf_ok(l, rng.chance(0.1))) m.leaves.push_back(l);
+      }
+    }
+  }
+
+  V random_dir_in_image(double tz_sd) {
+    const double th = rng.uniform(0, kPi);
+    return V(std::cos(th), std::sin(th), rng.normal(0, tz_sd)).normalized();
+  }
+
+  Fruit make_fruit(bool target, const V& center) {
+    Fruit f;
+    f.type = P.fruit;
+    f.target = target;
+    f.center = center;
+    f.tex_seed = rng.seed32();
+    const double tilt = rng.normal(0, 0.25), spin = rng.uniform(0, 2 * kPi);
+    Eigen::Matrix3d R = (Eigen::AngleAxisd(tilt, V::UnitZ()) *
+                         Eigen::AngleAxisd(rng.normal(0, 0.25), V::UnitX()) *
+                         Eigen::AngleAxisd(spin, V::UnitY())).toRotationMatrix();
+    if (P.fruit == "apple") {
+      const double r = rng.uniform(0.034, 0.041);
+      f.radii = V(r, r * rng.uniform(0.86, 0.95), r);
+      const double ripe = rng.uniform(0, 1);
+      f.rgb = V(0.62, 0.07, 0.06) * rng.uniform(0.8, 1.1);  // red over-colour
+      f.rgb2 = ripe > 0.6 ? V(0.55, 0.12, 0.07) : V(0.62, 0.55, 0.2) * rng.uniform(0.85, 1.05);
+    } else if (P.fruit == "lemon") {
+      const double r = rng.uniform(0.028, 0.032);
+      f.radii = V(r, r * rng.uniform(1.25, 1.42), r * rng.uniform(0.95, 1.0));
+      R = (Eigen::AngleAxisd(rng.normal(0, 0.45), V::UnitZ()) *
+           Eigen::AngleAxisd(rng.normal(0, 0.35), V::UnitX())).toRotationMatrix();
+      f.rgb = V(0.93, 0.8, 0.16) * rng.uniform(0.9, 1.05);
+      f.rgb2 = rng.chance(0.3) ? V(0.6, 0.68, 0.18) : V(0.88, 0.78, 0.22);
+    } else {
+      const double r = rng.uniform(0.035, 0.041);
+      f.radii = V(r, r * rng.uniform(0.95, 1.0), r);
+      f.rgb = V(0.93, 0.46, 0.05) * rng.uniform(0.9, 1.05);
+      f.rgb2 = rng.chance(0.15) ? V(0.62, 0.52, 0.1) : V(0.85, 0.36, 0.03);
+    }
+    f.rotation = R;
+    const V up = -R.col(1);  // the stem end of the fruit's axis (y is down)
+    const V top = center + up * f.radii.y();
+    f.stem_top = top + V(rng.normal(0, 0.004), -rng.uniform(0.012, 0.025), rng.normal(0, 0.004));
+    return f;
+  }
+
+  int nearest_branch(const V& p, double* dist = nullptr, V* at = nullptr) const {
+    int best = -1;
+    double bd = 1e9;
+    for (size_t i = 0; i < m.branches.size(); ++i) {
+      V q;
+      const double d = seg_point_dist(m.branches[i].p0, m.branches[i].p1, p, &q) - m.branches[i].radius;
+      if (d < bd) bd = d, best = int(i), at ? (void)(*at = q) : (void)0;
+    }
+    if (dist) *dist = bd;
+    return best;
+  }
+};
+
+double cover_S(double y) { y = std::clamp(y, -1.0, 1.0); return y * std::sqrt(1 - y * y) + std::asin(y) + kPi / 2; }
+
+}  // namespace
+
+double disc_band_cover(double o, double w) {
+  return (cover_S(o + w) - cover_S(o - w)) / kPi;
+}
+
+Band level_band(const std::string& level) {
+  if (level == "high") return {0.70, 0.95};
+  if (level == "mid") return {0.45, 0.70};
+  if (level == "low") return {0.20, 0.45};
+  throw std::invalid_argument("unknown level '" + level + "' (expected high, mid or low)");
+}
+
+SceneModel build_model(const SynthParams& p, int attempt, double cover) {
+  if (p.fruit != "apple" && p.fruit != "lemon" && p.fruit != "orange")
+    throw std::invalid_argument("unknown fruit '" + p.fruit + "' (expected apple, lemon or orange)");
+  level_band(p.level);
+  const Intrinsics& K = p.camera;
+  // 1. Camera-independent of the attempt: the target fruit.
+  Builder b(p, Rng::mix(p.seed, 0x7A11));
+  b.m.camera = K;
+  b.m.lighting = p.lighting;
+  b.m.fruit_type = p.fruit;
+  b.m.level = p.level;
+  b.m.seed = p.seed;
+  b.m.attempt = attempt;
+  {
+    const double u = b.rng.uniform(0.32, 0.68) * K.width, v = b.rng.uniform(0.32, 0.68) * K.height;
+    const double z = b.rng.uniform(0.42, 0.88);
+    b.c = backproject(K, u, v, z);
+    Fruit t = b.make_fruit(true, b.c);
+    t.id = 1;
+    b.m.fruits.push_back(t);
+    b.rf = (t.radii.x() + t.radii.y()) / 2;
+    b.c_px = Eigen::Vector2d(u, v);
+    b.R_px = b.rf * K.fx / z;
+  }
+  // 2. The rest depends on the attempt too.
+  b.rng = Rng(Rng::mix(p.seed, 1000 + uint64_t(attempt)));
+  Rng& r = b.rng;
+  SceneModel& m = b.m;
+  m.sensor_seed = r.seed32();
+  m.bark_seed = r.seed32();
+  m.exposure_jitter = r.uniform(0.9, 1.1);
+  {
+    V s = lighting_preset(p.lighting).sun_dir.normalized();
+    m.sun_dir = (s + V(r.normal(0, 0.12), r.normal(0, 0.08), r.normal(0, 0.12))).normalized();
+  }
+  const V c = b.c;
+  Fruit& tgt = m.fruits[0];
+
+  // 2a. Distractor fruits (same crop), placed before the branches so that the
+  // branches keep clear of them.
+  const int ndis = r.integer(0, 3);
+  for (int i = 0, tries = 0; i < ndis && tries < 40; ++tries) {
+    const double u = r.uniform(0.08, 0.92) * K.width, v = r.uniform(0.08, 0.92) * K.height;
+    const double z = std::max(0.38, c.z() + r.uniform(-0.12, 0.3));
+    const V ctr = backproject(K, u, v, z);
+    Fruit f = b.make_fruit(false, ctr);
+    bool ok = true;
+    for (const auto& o : m.fruits)
+      if ((o.center - ctr).norm() < o.radii.maxCoeff() + f.radii.maxCoeff() + 0.01) ok = false;
+    if (ok && z < c.z()) {  // never in front of the target's disc
+      const double rp = f.radii.maxCoeff() * K.fx / z;
+      if ((Eigen::Vector2d(u, v) - b.c_px).norm() < b.R_px + rp + 6) ok = false;
+    }
+    if (!ok) continue;
+    f.id = int(m.fruits.size()) + 1;
+    m.fruits.push_back(f);
+    ++i;
+  }
+
+  // 2b. Scaffold limbs behind the fruit, across the view.
+  const int nlimb = r.integer(1, 2);
+  std::vector<int> limb_segs;
+  for (int i = 0, tries = 0; i < nlimb && tries < 20; ++tries) {
+    const double zl = c.z() + r.uniform(0.1, 0.35);
+    const V through = backproject(K, r.uniform(0.1, 0.9) * K.width, r.uniform(0.1, 0.9) * K.height, zl);
+    const V d = b.random_dir_in_image(0.25);
+    const V n = any_perp(d);
+    const double span = zl * 1.6;
+    auto pts = Builder::curve(through, d, n, r.uniform(-0.8, 0.8), -span * r.uniform(0.5, 0.8),
+                              span * r.uniform(0.4, 0.7), r.integer(4, 6));
+    auto ids = b.add_chain(-1, pts, r.uniform(0.013, 0.02), r.uniform(0.009, 0.013), true, true);
+    if (ids.empty()) continue;
+    limb_segs.insert(limb_segs.end(), ids.begin(), ids.end());
+    ++i;
+  }
+
+  // 2c. The bearing branch: passes through the target's stem top.
+  int bearing_seg = -1;
+  for (int tries = 0; tries < 30 && bearing_seg < 0; ++tries) {
+    const double th = r.uniform(-0.6, 0.6) + (r.chance(0.5) ? kPi : 0);
+    const V d = V(std::cos(th), std::sin(th) * 0.7, r.normal(0, 0.35)).normalized();
+    V n = V(0, -1, 0);
+    n = (n - n.dot(d) * d).normalized();
+    const double rb = r.uniform(0.005, 0.008);
+    auto pts = Builder::curve(tgt.stem_top + V(0, -rb, 0), d, n, r.uniform(0.0, 1.5),
+                              -r.uniform(0.25, 0.45), r.uniform(0.08, 0.25), r.integer(3, 5));
+    auto ids = b.add_chain(-1, pts, rb * 1.4, rb * 0.8, true, true);
+    if (ids.empty()) continue;
+    double dist;
+    bearing_seg = b.nearest_branch(tgt.stem_top, &dist);
+    tgt.parent = bearing_seg;
+    for (int id : ids) b.leaves_on(id, 1.1, id == ids.back());
+  }
+
+  // 2d. Side twigs from the limbs, carrying most of the foliage.
+  for (int seg : limb_segs) {
+    const int k = r.integer(1, 3);
+    for (int i = 0; i < k; ++i) {
+      const BranchSeg s = m.branches[seg];
+      const V at = s.p0 + (s.p1 - s.p0) * r.uniform(0.1, 0.9);
+      V d = any_perp((s.p1 - s.p0).normalized());
+      d = (d * std::cos(r.uniform(0, 2 * kPi)) + (s.p1 - s.p0).normalized() * 0.7 +
+           V(0, 0, -r.uniform(0.0, 0.6))).normalized();
+      auto pts = Builder::curve(at, d, any_perp(d), r.uniform(-2, 2), 0.0, r.uniform(0.12, 0.35), r.integer(2, 3));
+      auto ids = b.add_chain(seg, pts, r.uniform(0.005, 0.008), r.uniform(0.004, 0.005), true, true);
+      for (int id : ids) b.leaves_on(id, 1.0, id == ids.back());
+    }
+    b.leaves_on(seg, 0.6, false);
+  }
+
+  // 2e. Front branches across the target, offset so that together they hide
+  // about `cover` of it, and front leaves for the rest.
+  cover = std::clamp(cover, 0.0, 0.9);
+  const double leaf_share = cover > 0.15 ? r.uniform(0.0, 0.35) : 0.0;
+  double branch_cover = cover * (1 - leaf_share);
+  const int nfront = branch_cover > 0.42 ? 2 : 1;
+  std::vector<int> front_segs;
+  for (int i = 0; i < nfront; ++i) {
+    const double want = branch_cover / nfront;
+    for (int tries = 0; tries < 25; ++tries) {
+      const double zo = std::max(0.31, c.z() - tgt.radii.maxCoeff() - r.uniform(0.03, 0.22));
+      const double rb = r.uniform(0.005, 0.012);
+      const double w = (rb / zo) / (b.rf / c.z());  // half width in target radii
+      // Offset giving the wanted cover (cover falls with |offset|): bisection.
+      double lo = 0, hi = 1 + w;
+      if (disc_band_cover(0, w) < want) hi = 0;
+      for (int it = 0; it < 40; ++it) {
+        const double mid = (lo + hi) / 2;
+        (disc_band_cover(mid, w) > want ? lo : hi) = mid;
+      }
+      const double off = (lo + hi) / 2 * (r.chance(0.5) ? 1 : -1);
+      const double th = r.uniform(0, kPi);
+      const Eigen::Vector2d dir2(std::cos(th), std::sin(th)), nrm2(-dir2.y(), dir2.x());
+      const Eigen::Vector2d cpx = b.c_px + nrm2 * off * b.R_px;
+      const V C = backproject(K, cpx.x(), cpx.y(), zo);
+      // 3D direction whose projection at C runs along dir2.
+      const V d = (V(dir2.x() / K.fx, dir2.y() / K.fy, 0).normalized() + V(0, 0, r.normal(0, 0.08))).normalized();
+      const V n = d.cross(V::UnitZ()).normalized();
+      const double t0 = -r.uniform(0.2, 0.5), t1 = r.uniform(0.1, 0.3);
+      auto pts = Builder::curve(C, d, n, r.uniform(-0.6, 0.6), t0, t1, r.integer(3, 5));
+      if (r.chance(0.5)) std::reverse(pts.begin(), pts.end());
+      // The base may hang on a limb: start there when one is near the base end.
+      int parent = -1;
+      if (!limb_segs.empty() && r.chance(0.6)) {
+        double dist;
+        V at = V::Zero();
+        const int near = b.nearest_branch(pts.front(), &dist, &at);
+        if (near >= 0 && dist < 0.25) {
+          pts.insert(pts.begin(), at);
+          parent = near;
+        }
+      }
+      auto ids = b.add_chain(parent, pts, rb * 1.25, rb * 0.8, true, false);
+      if (ids.empty()) continue;
+      front_segs.insert(front_segs.end(), ids.begin(), ids.end());
+      for (int id : ids) b.leaves_on(id, 0.8, id == ids.back());
+      break;
+    }
+  }
+  // Front leaves over the target, on short twigs from the nearest front
+  // branch (or floating in front, their twig hidden).
+  double leaf_cover = cover - branch_cover;
+  for (int tries = 0; leaf_cover > 0.03 && tries < 30; ++tries) {
+    const double zl = std::max(0.32, c.z() - tgt.radii.maxCoeff() - r.uniform(0.02, 0.15));
+    const double a = r.uniform(0, 2 * kPi), rho = r.uniform(0.4, 1.2) * b.R_px;
+    const Eigen::Vector2d q = b.c_px + rho * Eigen::Vector2d(std::cos(a), std::sin(a));
+    const V mid = backproject(K, q.x(), q.y(), zl);
+    double dist;
+    V at = V::Zero();
+    int parent = front_segs.empty() ? b.nearest_branch(mid, &dist, &at) : -1;
+    if (!front_segs.empty()) {
+      double best = 1e9;
+      for (int s : front_segs) {
+        V qq;
+        const double dd = seg_point_dist(m.branches[s].p0, m.branches[s].p1, mid, &qq);
+        if (dd < best) best = dd, parent = s, at = qq;
+      }
+    }
+    const V axis_hint = (mid - at).norm() > 1e-4 ? V(mid - at) : V(1, 0, 0);
+    Leaf l = b.make_leaf(parent, mid, axis_hint);
+    l.base = mid - l.axis * (0.5 * l.length);
+    if (!b.leaf_ok(l, true)) continue;
+    m.leaves.push_back(l);
+    const double area_px = 0.62 * l.length * l.width * std::abs(l.normal.z()) * (K.fx / zl) * (K.fx / zl);
+    const double overlap = std::clamp(1.2 - rho / b.R_px, 0.15, 0.7);
+    leaf_cover -= area_px * overlap / (kPi * b.R_px * b.R_px);
+  }
+
+  // 2f. Distractors hang on their nearest branch, under a short stem.
+  for (auto& f : m.fruits)
+    if (!f.target) f.parent = b.nearest_branch(f.stem_top);
+
+  // 2g. Far background: the next row's canopies, ground and sky.
+  m.background.tex_seed = r.seed32();
+  m.background.ground_y = r.uniform(1.2, 1.6);
+  m.background.ground_rgb = V(0.3, 0.3, 0.18) * r.uniform(0.8, 1.15);
+  const int nblob = r.integer(22, 34);
+  for (int i = 0; i < nblob; ++i) {
+    Blob bl;
+    const double z = r.uniform(2.2, 6.0);
+    bl.center = V(r.uniform(-0.75, 0.75) * z, r.uniform(-0.5, 0.55) * z, z);
+    bl.center.y() = std::min(bl.center.y(), m.background.ground_y - 0.2);
+    const double s = r.uniform(0.35, 0.9) * (0.6 + 0.15 * z);
+    bl.radii = V(s * r.uniform(0.8, 1.3), s * r.uniform(0.7, 1.1), s * 0.6);
+    bl.rgb = V(0.12, 0.22, 0.08) * r.uniform(0.7, 1.3);
+    m.background.blobs.push_back(bl);
+  }
+  return m;
+}
+
+}  // namespace pushview::sim
