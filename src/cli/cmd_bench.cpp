@@ -1,9 +1,89 @@
-// PLACEHOLDER until its issue lands: replace this whole file.
-#include <stdexcept>
+// `pushview bench --scenes DIR --out DIR [--jobs N] [--config F]
+// [--also-completion NAME ...] [--no-report] [--quiet]`: the benchmark of
+// src/eval/bench.hpp, with the CLI's estimator factory and sim's push
+// simulator bound in. Exit 0 when at least one scene was scored (failed
+// scenes are recorded in metrics.json and the report); 2 when the dataset
+// or config is invalid or no scene could be run.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
 #include "cli/commands.hpp"
+#include "cli/estimator_factory.hpp"
+#include "eval/bench.hpp"
+#include "eval/config_io.hpp"
+#include "eval/input_error.hpp"
+
+#if __has_include("sim/push_sim.hpp")
+#include "sim/push_sim.hpp"
+#define PUSHVIEW_HAVE_PUSH_SIM 1
+#endif
+
 namespace pushview::cli {
-void register_bench(CLI::App& app) {
-  auto* sub = app.add_subcommand("bench", "(not built yet)");
-  sub->callback([] { throw std::runtime_error("'bench' is not implemented yet"); });
+
+namespace {
+
+metrics::PushSimulator push_simulator() {
+#ifdef PUSHVIEW_HAVE_PUSH_SIM
+  return [](const Scene& scene, const Eigen::Vector3d& point, const Eigen::Vector3d& dir, double dist) {
+    const auto out = simulate_push(scene, point, dir, dist);
+    return metrics::SimulatedPush{out.before, out.after};
+  };
+#else
+  return nullptr;
+#endif
 }
+
+}  // namespace
+
+void register_bench(CLI::App& app) {
+  struct Opts {
+    std::string scenes, out, config;
+    int jobs = 0;
+    std::vector<std::string> also;
+    bool no_report = false, quiet = false;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* sub = app.add_subcommand("bench", "Run the pipeline on every scene of a dataset; write metrics.json, "
+                                          "metrics.csv, report.html and each scene's result");
+  sub->add_option("--scenes", o->scenes, "Dataset: a directory of scene directories")->required();
+  sub->add_option("--out", o->out, "Output directory")->required();
+  sub->add_option("--jobs", o->jobs, "Scenes in parallel (default: hardware threads)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--config", o->config, "Run config JSON (pipeline parameters, completion estimator)");
+  sub->add_option("--also-completion", o->also,
+                  "Also run each scene with this completion estimator (ellipse|unet), for the side-by-side section")
+      ->expected(1, -1);
+  sub->add_flag("--no-report", o->no_report, "Skip report.html (and its 3D views and charts)");
+  sub->add_flag("--quiet", o->quiet, "No progress bar");
+  sub->callback([o] {
+    BenchOptions opt;
+    opt.scenes_dir = o->scenes;
+    opt.out_dir = o->out;
+    opt.jobs = o->jobs;
+    opt.config = o->config.empty() ? RunConfig{} : load_run_config(o->config);
+    opt.also_completion = o->also;
+    opt.report = !o->no_report;
+    opt.progress = !o->quiet;
+    const BenchRun run = run_bench(opt, [](const RunConfig& c) { return make_estimator(c); }, push_simulator());
+    int failed = 0;
+    for (const auto& s : run.scenes) failed += s.error.empty() ? 0 : 1;
+    const Summary& s = run.summary;
+    std::string scores;
+    for (const auto& name : summary_metric_names()) {
+      const auto x = summary_value(s, name);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, x ? " %s %.3f" : " %s n/a", name.c_str(), x ? *x : 0.0);
+      scores += buf;
+    }
+    std::printf("bench: %zu scenes, %d failed, %.1f s |%s\n", run.scenes.size(), failed, run.times.wall_total,
+                scores.c_str());
+    std::printf("bench: wrote %s/metrics.json, metrics.csv%s\n", o->out.c_str(),
+                run.report_path.empty() ? "" : ", report.html");
+    if (s.scenes == 0)
+      throw InputError(o->scenes, "no scene could be run (" + std::to_string(failed) +
+                                      " failed; reasons in " + o->out + "/metrics.json)");
+  });
+}
+
 }  // namespace pushview::cli
