@@ -34,7 +34,6 @@ template <class T>
 using Ptr = vtkSmartPointer<T>;
 using Eigen::Vector3d;
 
-constexpr size_t kMaxCloudPoints = 150000;  // subsample bigger clouds (render time)
 const double kYellow[3] = {1.0, 0.85, 0.0}, kBlue[3] = {0.15, 0.45, 1.0}, kGreen[3] = {0.0, 0.9, 0.1},
              kRed[3] = {1.0, 0.0, 0.0}, kGrey[3] = {0.88, 0.88, 0.88}, kFrustum[3] = {0.3, 0.9, 1.0};
 
@@ -62,9 +61,11 @@ Ptr<vtkActor> tube(const Vector3d& a, const Vector3d& b, double radius, const do
 }
 
 // Back-projected depth, coloured from the BGR image (unlit: its own colours).
-Ptr<vtkActor> cloud_actor(const Frame& f, Vector3d* centroid) {
+// Subsampled (every stride-th row and column) to at most `max_points`: more
+// points than output pixels cost render time and add nothing.
+Ptr<vtkActor> cloud_actor(const Frame& f, double max_points, Vector3d* centroid) {
   const int n_valid = cv::countNonZero(f.depth_m > 0);
-  const int stride = std::max(1, int(std::ceil(std::sqrt(double(n_valid) / kMaxCloudPoints))));
+  const int stride = std::max(1, int(std::ceil(std::sqrt(double(n_valid) / std::max(1000.0, max_points)))));
   auto points = Ptr<vtkPoints>::New();
   auto colours = Ptr<vtkUnsignedCharArray>::New();
   colours->SetNumberOfComponents(3);
@@ -215,7 +216,7 @@ cv::Mat render_scene_view(const Frame& frame, const PipelineResult& result,
   win->window()->AddRenderer(over);
 
   Vector3d centroid;
-  ren->AddActor(cloud_actor(frame, &centroid));
+  ren->AddActor(cloud_actor(frame, double(width) * height, &centroid));
   ren->AddActor(camera_glyph(frame.K));
   for (const auto& b : gt_branches) over->AddActor(tube(b.p0_m, b.p1_m, 0.0015, kGrey));
   const int chosen = result.push ? result.push->line_index : -1;
