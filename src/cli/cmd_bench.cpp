@@ -1,5 +1,5 @@
 // `pushview bench --scenes DIR --out DIR [--jobs N] [--config F]
-// [--also-completion NAME ...] [--no-report] [--quiet]`: the benchmark of
+// [--also-completion NAME ...] [--no-report] [--quiet] [--summary-out F]`: the benchmark of
 // src/eval/bench.hpp, with the CLI's estimator factory and sim's push
 // simulator bound in. Exit 0 when at least one scene was scored (failed
 // scenes are recorded in metrics.json and the report); 2 when the dataset
@@ -11,7 +11,11 @@
 
 #include "cli/commands.hpp"
 #include "cli/estimator_factory.hpp"
+#include <nlohmann/json.hpp>
+
+#include "eval/atomic_write.hpp"
 #include "eval/bench.hpp"
+#include "eval/machine_info.hpp"
 #include "eval/config_io.hpp"
 #include "eval/input_error.hpp"
 
@@ -39,7 +43,7 @@ metrics::PushSimulator push_simulator() {
 
 void register_bench(CLI::App& app) {
   struct Opts {
-    std::string scenes, out, config;
+    std::string scenes, out, config, summary_out;
     int jobs = 0;
     std::vector<std::string> also;
     bool no_report = false, quiet = false;
@@ -56,6 +60,8 @@ void register_bench(CLI::App& app) {
       ->expected(1, -1);
   sub->add_flag("--no-report", o->no_report, "Skip report.html (and its 3D views and charts)");
   sub->add_flag("--quiet", o->quiet, "No progress bar");
+  sub->add_option("--summary-out", o->summary_out,
+                  "Also write the summary alone to this file (e.g. reports/baseline.json, for `pushview gate`)");
   sub->callback([o] {
     BenchOptions opt;
     opt.scenes_dir = o->scenes;
@@ -80,6 +86,16 @@ void register_bench(CLI::App& app) {
                 scores.c_str());
     std::printf("bench: wrote %s/metrics.json, metrics.csv%s\n", o->out.c_str(),
                 run.report_path.empty() ? "" : ", report.html");
+    if (!o->summary_out.empty() && s.scenes > 0) {
+      nlohmann::ordered_json b;
+      b["format"] = "pushview-summary/1";
+      b["summary"] = nlohmann::ordered_json::parse(summary_to_json(s).dump());
+      b["scenes_dir"] = o->scenes;
+      b["completion"] = opt.config.completion;
+      b["versions"] = nlohmann::ordered_json::parse(versions_json().dump());
+      write_file_atomic(o->summary_out, b.dump(2) + "\n");
+      std::printf("bench: wrote %s\n", o->summary_out.c_str());
+    }
     if (s.scenes == 0)
       throw InputError(o->scenes, "no scene could be run (" + std::to_string(failed) +
                                       " failed; reasons in " + o->out + "/metrics.json)");

@@ -204,16 +204,22 @@ std::string report_html(const ReportInput& in) {
   else {
     o << "<p class=\"muted\">Scenes that failed to load or run, found no fruit, completed with IoU &lt; 0.5, pushed "
          "implausibly or recalled fewer than half of their branches; worst first.</p>"
-         "<table class=\"sortable\"><thead><tr><th>scene</th><th>status</th><th>completion IoU</th><th>reason</th>"
+         "<table class=\"sortable\"><thead><tr><th>scene</th><th>status</th><th>completion IoU</th><th style=\"text-align:left\">reason</th>"
          "</tr></thead><tbody>";
-    for (const auto& [i, why] : fails) {
+    const size_t shown = 15;
+    for (size_t n = 0; n < fails.size(); ++n) {
+      const auto& [i, why] = fails[n];
       const SceneScore& s = in.scenes[i];
+      if (n == shown)
+        o << "</tbody></table><details><summary>" << fails.size() - shown
+          << " more</summary><table class=\"sortable\"><thead><tr><th>scene</th><th>status</th><th>completion "
+             "IoU</th><th style=\"text-align:left\">reason</th></tr></thead><tbody>";
       o << "<tr class=\"fail\"><td><a href=\"#s-" << escape(s.id) << "\">" << escape(s.id) << "</a></td><td>"
         << escape(s.status.empty() ? "not run" : s.status) << "</td>"
         << td(s.scored ? std::optional<double>(s.completion_iou) : std::nullopt)
         << "<td style=\"text-align:left\">" << escape(why) << "</td></tr>";
     }
-    o << "</tbody></table>";
+    o << "</tbody></table>" << (fails.size() > shown ? "</details>" : "");
   }
 
   o << "<h2 id=\"scenes\">All scenes</h2><table class=\"sortable\"><thead><tr><th>scene</th><th>fruit</th>"

@@ -58,12 +58,17 @@ ReportPlots render_report_plots(const std::vector<SceneScore>& scenes,
   ms.name = "ms per scene";
   for (const auto& [k, v] : mean_timings_ms) {
     if (k == "total") continue;
-    stages.push_back(k);
+    std::string label = k;  // short labels so that they fit under the bars
+    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+             {"_segmentation", "_seg"}, {"segmentation", "seg"}, {"line_decision_push", "decision+push"},
+             {"view_gradient", "view_grad"}, {"completion", "complet."}})
+      if (auto pos = label.find(from); pos != std::string::npos) label.replace(pos, from.size(), to);
+    stages.push_back(label);
     ms.x.push_back(double(stages.size() - 1));
     ms.y.push_back(v);
   }
   if (!stages.empty())
-    p.stage_times = render::encode_png(render::bar_chart("Time per stage (mean)", stages, "ms", {ms}, W, H));
+    p.stage_times = render::encode_png(render::bar_chart("Time per stage (mean)", stages, "ms per scene", {ms}, 2 * W, H));
   // Estimators per visible-fraction bin.
   const auto names = estimator_names(scenes);
   if (names.size() > 1) {
