@@ -1,3 +1,5 @@
+# bench_pipeline: Google Benchmark timings of each stage and the whole pipeline.
 add_executable(bench_pipeline bench_pipeline.cpp)
-target_link_libraries(bench_pipeline PRIVATE pushview_pipeline benchmark::benchmark)
+target_include_directories(bench_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_pipeline PRIVATE pushview_pipeline pushview_eval benchmark::benchmark)
 set_target_properties(bench_pipeline PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -37,9 +37,9 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
   double hist[180] = {0};
   const uchar smin = static_cast<uchar>(std::clamp(p.sat_min, 0.0, 255.0));
   const uchar vmin = static_cast<uchar>(std::clamp(p.val_min, 0.0, 255.0));
-  for (int r = 0; r < hsv.rows; r += 2) {  // every other row and column: the histogram barely changes
+  for (int r = 0; r < hsv.rows; ++r) {
     const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < hsv.cols; c += 2)
+    for (int c = 0; c < hsv.cols; ++c)
       if (row[c][1] >= smin && row[c][2] >= vmin) hist[row[c][0] % 180] += 1.0;
   }
   double smooth[180];
@@ -62,9 +62,9 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
   // Saturation threshold follows the lighting: a fraction of the median
   // saturation of the in-band pixels, floored by the profile.
   std::vector<float> sats;
-  for (int r = 0; r < hsv.rows; r += 2) {
+  for (int r = 0; r < hsv.rows; ++r) {
     const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < hsv.cols; c += 2)
+    for (int c = 0; c < hsv.cols; ++c)
       if (row[c][1] >= smin && row[c][2] >= vmin && hue_in(row[c][0], band.lo, band.hi)) sats.push_back(row[c][1]);
   }
   band.sat_min = std::max(p.sat_min, cfg.adaptive_sat_fraction * median_of(sats));
@@ -113,85 +113,152 @@ void fill_small_holes(cv::Mat& mask, double max_fraction) {
 
 }  // namespace
 
-std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
-                                              const FruitSegmentationConfig& cfg, std::optional<FruitType> type) {
-  std::vector<FruitType> types = type ? std::vector<FruitType>{*type}
-                                      : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
-  const cv::Point2d image_centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
-  const double r_max = cv::norm(image_centre);
-  std::optional<FruitBlob> best;
-  double best_score = 0;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px));
-  for (FruitType t : types) {
-    const FruitProfile& prof = profile_for(cfg, t);
-    auto band = derive_hue_band(hsv, prof, cfg);
-    if (!band) continue;
-    cv::Mat mask = band_mask(hsv, *band);
-    cv::Mat valid = (depth_m > cfg.min_depth_m) & (depth_m < cfg.max_depth_m);
-    if (cfg.open_kernel_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
-    cv::Mat labels, stats, centroids;
-    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-    std::vector<Piece> pieces;
-    for (int l = 1; l < n; ++l) {
-      const int area = stats.at<int>(l, cv::CC_STAT_AREA);
-      if (area < cfg.min_blob_area_px / 4) continue;  // small pieces may still join a fruit
-      const cv::Rect bb(stats.at<int>(l, 0), stats.at<int>(l, 1), stats.at<int>(l, 2), stats.at<int>(l, 3));
-      std::vector<float> zs;
-      for (int r = bb.y; r < bb.y + bb.height; ++r) {
-        const int* lr = labels.ptr<int>(r);
-        const float* dr = depth_m.ptr<float>(r);
-        const uchar* vr = valid.ptr<uchar>(r);
-        for (int c = bb.x; c < bb.x + bb.width; ++c)
-          if (lr[c] == l && vr[c]) zs.push_back(dr[c]);
-      }
-      if (zs.size() < 0.2 * area) continue;  // colour without depth: not a reachable fruit
-      const double z_piece = median_of(zs);
-      if (std::max(bb.width, bb.height) > 1.6 * prof.diameter_m * K.fx / z_piece) continue;  // larger than a fruit
-      pieces.push_back({l, bb, static_cast<double>(area), {centroids.at<double>(l, 0), centroids.at<double>(l, 1)},
-                        z_piece});
+namespace {
+
+struct Candidate {
+  FruitType type;
+  HueBand band;
+  cv::Mat small_mask;  // the merged pieces, at the search resolution
+  cv::Rect small_bbox;
+  double score = 0;
+};
+
+// Blob search on one profile at reduced resolution: band, opening, pieces,
+// merging of the pieces one occluder cut apart. Returns the best fruit.
+std::optional<Candidate> best_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Mat& valid,
+                                        double fx, int scale, FruitType t, const FruitSegmentationConfig& cfg) {
+  const FruitProfile& prof = profile_for(cfg, t);
+  auto band = derive_hue_band(hsv, prof, cfg);
+  if (!band) return std::nullopt;
+  cv::Mat mask = band_mask(hsv, *band);
+  if (cfg.open_kernel_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::Mat());
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const double a2 = double(scale) * scale;  // area of one search pixel in image pixels
+  const double f_small = fx / scale;
+  std::vector<Piece> pieces;
+  for (int l = 1; l < n; ++l) {
+    const int area = stats.at<int>(l, cv::CC_STAT_AREA);
+    if (area * a2 < cfg.min_blob_area_px / 4.0) continue;  // small pieces may still join a fruit
+    const cv::Rect bb(stats.at<int>(l, 0), stats.at<int>(l, 1), stats.at<int>(l, 2), stats.at<int>(l, 3));
+    std::vector<float> zs;
+    for (int r = bb.y; r < bb.y + bb.height; ++r) {
+      const int* lr = labels.ptr<int>(r);
+      const float* dr = depth_m.ptr<float>(r);
+      const uchar* vr = valid.ptr<uchar>(r);
+      for (int c = bb.x; c < bb.x + bb.width; ++c)
+        if (lr[c] == l && vr[c]) zs.push_back(dr[c]);
     }
-    std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.area > b.area; });
-    std::vector<bool> used(pieces.size(), false);
-    for (size_t i = 0; i < pieces.size(); ++i) {
-      if (used[i]) continue;
-      used[i] = true;
-      const double diam_px = prof.diameter_m * K.fx / pieces[i].depth;
-      std::vector<size_t> members{i};
-      cv::Rect bb = pieces[i].bbox;
-      double area = pieces[i].area;
-      for (size_t k = i + 1; k < pieces.size(); ++k) {
-        if (used[k] || std::abs(pieces[k].depth - pieces[i].depth) > cfg.merge_depth_m) continue;
-        const cv::Rect joined = bb | pieces[k].bbox;
-        if (std::max(joined.width, joined.height) > 1.25 * diam_px) continue;  // larger than one fruit
-        used[k] = true;
-        members.push_back(k);
-        bb = joined;
-        area += pieces[k].area;
-      }
-      if (area < cfg.min_blob_area_px) continue;
-      const cv::Point2d c(bb.x + 0.5 * bb.width, bb.y + 0.5 * bb.height);
-      const double score = area * (1.0 - 0.5 * cv::norm(c - image_centre) / r_max);
-      if (best && score <= best_score) continue;
-      FruitBlob blob;
-      blob.type = t;
-      blob.mask = cv::Mat::zeros(mask.size(), CV_8UC1);
-      for (size_t m : members) blob.mask.setTo(255, labels == pieces[m].label);
-      fill_small_holes(blob.mask, 0.03);
-      blob.bbox = bb;
-      blob.area_px = cv::countNonZero(blob.mask);
-      std::vector<float> zs;
-      for (int r = bb.y; r < bb.y + bb.height; ++r)
-        for (int cc = bb.x; cc < bb.x + bb.width; ++cc) {
-          const float z = depth_m.at<float>(r, cc);
-          if (blob.mask.at<uchar>(r, cc) && z > cfg.min_depth_m && z < cfg.max_depth_m) zs.push_back(z);
-        }
-      blob.depth_median_m = median_of(zs);
-      blob.band = *band;
-      best = std::move(blob);
-      best_score = score;
+    if (zs.size() < 0.2 * area) continue;  // colour without depth: not a reachable fruit
+    const double z_piece = median_of(zs);
+    if (std::max(bb.width, bb.height) > 1.6 * prof.diameter_m * f_small / z_piece) continue;  // larger than a fruit
+    pieces.push_back({l, bb, double(area), {centroids.at<double>(l, 0), centroids.at<double>(l, 1)}, z_piece});
+  }
+  std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.area > b.area; });
+  const cv::Point2d centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
+  const double r_max = cv::norm(centre);
+  std::vector<bool> used(pieces.size(), false);
+  std::optional<Candidate> best;
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    if (used[i]) continue;
+    used[i] = true;
+    const double diam = prof.diameter_m * f_small / pieces[i].depth;
+    std::vector<int> members{pieces[i].label};
+    cv::Rect bb = pieces[i].bbox;
+    double area = pieces[i].area;
+    for (size_t k = i + 1; k < pieces.size(); ++k) {
+      if (used[k] || std::abs(pieces[k].depth - pieces[i].depth) > cfg.merge_depth_m) continue;
+      const cv::Rect joined = bb | pieces[k].bbox;
+      if (std::max(joined.width, joined.height) > 1.25 * diam) continue;  // larger than one fruit
+      used[k] = true;
+      members.push_back(pieces[k].label);
+      bb = joined;
+      area += pieces[k].area;
     }
+    if (area * a2 < cfg.min_blob_area_px) continue;
+    const cv::Point2d c(bb.x + 0.5 * bb.width, bb.y + 0.5 * bb.height);
+    const double score = area * a2 * (1.0 - 0.5 * cv::norm(c - centre) / r_max);
+    if (best && score <= best->score) continue;
+    Candidate cand{t, *band, cv::Mat::zeros(mask.size(), CV_8UC1), bb, score};
+    for (int r = bb.y; r < bb.y + bb.height; ++r) {
+      const int* lr = labels.ptr<int>(r);
+      uchar* o = cand.small_mask.ptr<uchar>(r);
+      for (int cc = bb.x; cc < bb.x + bb.width; ++cc)
+        if (std::find(members.begin(), members.end(), lr[cc]) != members.end()) o[cc] = 255;
+    }
+    best = std::move(cand);
   }
   return best;
+}
+
+}  // namespace
+
+std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                              const FruitSegmentationConfig& cfg, std::optional<FruitType> type) {
+  // Search at half resolution (a fruit is tens of pixels across), refine the
+  // chosen fruit at full resolution around it.
+  constexpr int kScale = 2;
+  cv::Mat hsv_s, depth_s;
+  cv::resize(hsv, hsv_s, cv::Size(hsv.cols / kScale, hsv.rows / kScale), 0, 0, cv::INTER_NEAREST);
+  cv::resize(depth_m, depth_s, hsv_s.size(), 0, 0, cv::INTER_NEAREST);
+  const cv::Mat valid_s = (depth_s > cfg.min_depth_m) & (depth_s < cfg.max_depth_m);
+  std::vector<FruitType> types = type ? std::vector<FruitType>{*type}
+                                      : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
+  std::optional<Candidate> best;
+  for (FruitType t : types) {
+    auto c = best_candidate(hsv_s, depth_s, valid_s, K.fx, kScale, t, cfg);
+    if (c && (!best || c->score > best->score)) best = std::move(c);
+  }
+  if (!best) return std::nullopt;
+
+  // Full resolution inside the candidate's box (plus a margin): the band's
+  // pixels connected to the candidate.
+  const cv::Rect img(0, 0, hsv.cols, hsv.rows);
+  const cv::Rect sb = best->small_bbox;
+  const int margin = 2 * kScale;
+  const cv::Rect box = cv::Rect(sb.x * kScale - margin, sb.y * kScale - margin, sb.width * kScale + 2 * margin,
+                                sb.height * kScale + 2 * margin) & img;
+  cv::Mat local = band_mask(hsv(box), best->band);
+  local &= (depth_m(box) > cfg.min_depth_m) & (depth_m(box) < cfg.max_depth_m);
+  if (cfg.open_kernel_px > 1)
+    cv::morphologyEx(local, local, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px)));
+  cv::Mat seed;
+  cv::resize(best->small_mask, seed, cv::Size(hsv_s.cols * kScale, hsv_s.rows * kScale), 0, 0, cv::INTER_NEAREST);
+  cv::copyMakeBorder(seed, seed, 0, hsv.rows - seed.rows, 0, hsv.cols - seed.cols, cv::BORDER_CONSTANT, 0);
+  cv::Mat labels;
+  const int n = cv::connectedComponents(local, labels, 8, CV_32S);
+  std::vector<uchar> keep(static_cast<size_t>(n), 0);
+  const cv::Mat seed_box = seed(box);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* lr = labels.ptr<int>(r);
+    const uchar* sr = seed_box.ptr<uchar>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (lr[c] > 0 && sr[c]) keep[static_cast<size_t>(lr[c])] = 1;
+  }
+  FruitBlob blob;
+  blob.type = best->type;
+  blob.band = best->band;
+  blob.mask = cv::Mat::zeros(hsv.size(), CV_8UC1);
+  cv::Mat mbox = blob.mask(box);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* lr = labels.ptr<int>(r);
+    uchar* o = mbox.ptr<uchar>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (lr[c] > 0 && keep[static_cast<size_t>(lr[c])]) o[c] = 255;
+  }
+  fill_small_holes(mbox, 0.03);
+  blob.area_px = cv::countNonZero(mbox);
+  if (blob.area_px < cfg.min_blob_area_px) return std::nullopt;
+  blob.bbox = cv::boundingRect(mbox) + box.tl();
+  std::vector<float> zs;
+  for (int r = blob.bbox.y; r < blob.bbox.y + blob.bbox.height; ++r)
+    for (int c = blob.bbox.x; c < blob.bbox.x + blob.bbox.width; ++c) {
+      const float z = depth_m.at<float>(r, c);
+      if (blob.mask.at<uchar>(r, c) && z > cfg.min_depth_m && z < cfg.max_depth_m) zs.push_back(z);
+    }
+  blob.depth_median_m = median_of(zs);
+  return blob;
 }
 
 }  // namespace pushview

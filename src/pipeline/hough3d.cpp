@@ -12,6 +12,9 @@ namespace pushview {
 BranchPoints branch_points(const cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics& K, int stride) {
   BranchPoints pts;
   stride = std::max(stride, 1);
+  const size_t n = static_cast<size_t>(cv::countNonZero(mask)) / static_cast<size_t>(stride * stride) + 16;
+  pts.uv.reserve(n);
+  pts.p_cam.reserve(n);
   for (int v = 0; v < mask.rows; v += stride) {
     const uchar* m = mask.ptr<uchar>(v);
     const float* z = depth_m.ptr<float>(v);
@@ -76,7 +79,15 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
   cv::HoughLinesP(raster, lines, 1.0, CV_PI / 180.0, cfg.threshold, cfg.min_length_m / cell, cfg.max_gap_m / cell);
   // Lines 10-11: back to metres in the rotated frame, then R(K, -alpha).
   const Eigen::Matrix3d Rt = R.transpose();
+  // Longest first; a raster line lying on a branch already refined is the
+  // same branch again (Hough gives several per thick strip).
+  std::sort(lines.begin(), lines.end(), [](const cv::Vec4i& a, const cv::Vec4i& b) {
+    return std::hypot(a[2] - a[0], a[3] - a[1]) > std::hypot(b[2] - b[0], b[3] - b[1]);
+  });
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> refined;  // (point, unit direction) in the plane
+  int tried = 0;
   for (const auto& l : lines) {
+    if (++tried > 12) break;
     auto to_plane = [&](int cx, int cy) {
       return Eigen::Vector2d((cx - pad + 0.5) * cell + lo.x(), (cy - pad + 0.5) * cell + lo.y());
     };
@@ -86,6 +97,13 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
     const Eigen::Vector2d q0 = to_plane(l[0], l[1]), q1 = to_plane(l[2], l[3]);
     const Eigen::Vector2d dir0 = (q1 - q0).normalized();
     const double band = std::max(2.0 * cell, 0.01);
+    const Eigen::Vector2d mid = 0.5 * (q0 + q1);
+    bool seen = false;
+    for (const auto& [o, d] : refined) {
+      const Eigen::Vector2d w = mid - o;
+      if (std::abs(w.x() * d.y() - w.y() * d.x()) < band && std::abs(d.dot(dir0)) > std::cos(cfg.merge_angle_rad)) seen = true;
+    }
+    if (seen) continue;
     std::vector<cv::Point2f> near;
     for (const auto& q : in_plane) {
       const Eigen::Vector2d w = q - q0;
@@ -95,13 +113,14 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
     }
     if (near.size() < 4) continue;
     cv::Vec4f fl;
-    cv::fitLine(near, fl, cv::DIST_HUBER, 0, 0.01, 0.01);
+    cv::fitLine(near, fl, cv::DIST_L2, 0, 0.01, 0.01);
     const Eigen::Vector2d o(fl[2], fl[3]), d(fl[0], fl[1]);
     double tmin = 1e9, tmax = -1e9;
     for (const auto& q : near) {
       const double t = (Eigen::Vector2d(q.x, q.y) - o).dot(d);
       tmin = std::min(tmin, t), tmax = std::max(tmax, t);
     }
+    refined.emplace_back(o, d);
     if (tmax - tmin < cfg.min_length_m) continue;
     auto lift = [&](const Eigen::Vector2d& q) { return Eigen::Vector3d(Rt * Eigen::Vector3d(q.x(), q.y(), 0.0)); };
     Segment3D seg{lift(o + tmin * d), lift(o + tmax * d), false};

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# `pushview run` on a good frame exits 0 and writes a contract-shaped result.
+set -eu
+PV="$1"
+T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
+python3 - "$T" <<'PY'
+import sys, zlib, struct, json, math
+t = sys.argv[1]
+W, H, f = 320, 240, 300.0
+def chunk(k, d): return struct.pack('>I', len(d)) + k + d + struct.pack('>I', zlib.crc32(k + d) & 0xffffffff)
+def png(path, rows, bits, ctype):
+    raw = b''.join(b'\x00' + r for r in rows)
+    open(path, 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', W, H, bits, ctype, 0, 0, 0))
+                           + chunk(b'IDAT', zlib.compress(raw)) + chunk(b'IEND', b''))
+rgb, dep = [], []
+for v in range(H):
+    r, d = bytearray(), bytearray()
+    for u in range(W):
+        inside = (u - 160) ** 2 + (v - 120) ** 2 < 18 ** 2
+        bar = 124 <= v < 132
+        if bar: r += bytes([96, 78, 62]); z = 550
+        elif inside: r += bytes([240, 130, 20]); z = 600
+        else: r += bytes([70, 110, 60]); z = 1500
+        d += z.to_bytes(2, 'big')
+    rgb.append(bytes(r)); dep.append(bytes(d))
+png(t + '/rgb.png', rgb, 8, 2); png(t + '/depth.png', dep, 16, 0)
+cam = {"width": W, "height": H, "fx": f, "fy": f, "cx": 159.5, "cy": 119.5, "depth_scale_m": 0.001}
+json.dump(cam, open(t + '/camera.json', 'w'))
+import os; os.makedirs(t + '/scene_a')
+for n in ('rgb.png', 'depth.png'): open(t + '/scene_a/' + n, 'wb').write(open(t + '/' + n, 'rb').read())
+json.dump({"format": "pushview-scene/1", "camera": cam, "rgb": "rgb.png", "depth": "depth.png"}, open(t + '/scene_a/scene.json', 'w'))
+PY
+"$PV" run --rgb "$T/rgb.png" --depth "$T/depth.png" --camera "$T/camera.json" --out "$T/out_raw"
+"$PV" run --scene "$T/scene_a" --out "$T/out_scene" --fruit orange
+python3 - "$T" <<'PY'
+import json, sys
+for d in ('out_raw', 'out_scene'):
+    j = json.load(open(sys.argv[1] + '/' + d + '/result.json'))
+    assert j['format'] == 'pushview-result/1', j
+    assert j['status'] in ('ok', 'no_fruit', 'not_occluded', 'no_branch'), j['status']
+    assert j['fruit'] is not None and j['fruit']['type'] == 'orange', j['fruit']
+    assert 'total' in j['timings_ms']
+    print(d, j['status'], j['fruit']['occlusion_ratio'])
+assert json.load(open(sys.argv[1] + '/out_scene/result.json'))['scene'] == 'scene_a'
+PY
