@@ -58,7 +58,7 @@ LightingPreset lighting_preset(const std::string& name) {
     p.sky_top = {0.6, 0.7, 0.85};
     p.sky_horizon = {0.75, 0.8, 0.88};
     p.background_gain = 0.7;
-    p.exposure = 0.8;
+    p.exposure = 0.9;
     p.white_balance = {0.88, 1.0, 1.12};
     p.contrast = 0.9;
     p.gamma = 1.1;
@@ -70,12 +70,12 @@ LightingPreset lighting_preset(const std::string& name) {
     p.sun_intensity = 0.95;
     p.shadows = true;
     p.fill_rgb = {0.45, 0.52, 0.8};
-    p.fill_intensity = 0.3;
+    p.fill_intensity = 0.34;
     p.ambient = 0.12;
     p.sky_top = {0.38, 0.42, 0.65};
     p.sky_horizon = {0.95, 0.62, 0.4};
     p.background_gain = 0.6;
-    p.exposure = 0.95;
+    p.exposure = 1.2;
     p.white_balance = {1.0, 0.97, 0.95};
     p.contrast = 1.05;
     p.gamma = 1.05;

@@ -13,6 +13,20 @@
 #include "sim/synth.hpp"
 
 namespace pushview::sim {
+namespace {
+
+// The first segment of the curved branch (chain) that segment i belongs to:
+// follow parents while the parent's free end is this segment's base.
+int chain_root(const SceneModel& m, int i) {
+  for (size_t guard = 0; guard < m.branches.size(); ++guard) {
+    const int p = m.branches[i].parent;
+    if (p < 0 || p >= int(m.branches.size()) || (m.branches[p].p1 - m.branches[i].p0).norm() > 1e-3) break;
+    i = p;
+  }
+  return i;
+}
+
+}  // namespace
 
 PushOutcome simulate_push(const SceneModel& m, const Eigen::Vector3d& point, const Eigen::Vector3d& dir,
                           double distance, SceneModel* pushed) {
@@ -38,8 +52,11 @@ PushOutcome simulate_push(const SceneModel& m, const Eigen::Vector3d& point, con
     if (d <= b.radius + kPushReachM && d - b.radius < best_gap) best_gap = d - b.radius, best = int(i), contact = q;
   }
   if (best >= 0) {
-    const auto& b = m.branches[best];
-    out.branch_id = b.id;
+    out.branch_id = m.branches[best].id;
+    // A curved branch is a chain of segments: the whole chain turns about the
+    // base of its first segment, where it is attached to the tree.
+    const int root = chain_root(m, best);
+    const auto& b = m.branches[root];
     const V arm = contact - b.p0;
     const V d = dir.normalized();
     if (arm.norm() > 1e-4) {
@@ -50,7 +67,7 @@ PushOutcome simulate_push(const SceneModel& m, const Eigen::Vector3d& point, con
         double phi = std::asin(std::min(1.0, s / arm.norm()));
         phi = std::min(phi, kMaxPushAngleDeg * 3.14159265358979323846 / 180.0);
         const V axis = a.cross(perp.normalized()).normalized();
-        rotate_subtree(moved, best, Eigen::AngleAxisd(phi, axis).toRotationMatrix(), b.p0);
+        rotate_subtree(moved, root, Eigen::AngleAxisd(phi, axis).toRotationMatrix(), b.p0);
         out.angle_deg = phi * 180.0 / 3.14159265358979323846;
       }
     }

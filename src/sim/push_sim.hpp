@@ -1,7 +1,9 @@
 // Push simulator (issue 3, item 4): the branch segment nearest the push point
-// (its axis within radius + 3 cm of it; otherwise nothing moves) turns about
-// its base p0 as a rigid cantilever, with everything that hangs on it (the
-// rest of its chain, child twigs, leaves, fruits), so that the contact point
+// (its axis within radius + 3 cm of it; otherwise nothing moves) is touched;
+// the curved branch it belongs to (its chain of segments, contract
+// "a curved branch is a chain of such segments") turns about its base p0 (the
+// first segment's base, where it joins the tree) as a rigid cantilever, with
+// everything that hangs on it (child twigs, leaves, fruits), so that the contact point
 // moves `distance_m` along the part of the push direction perpendicular to
 // the lever arm (rotation capped at 45 degrees). The scene is re-rendered
 // from its `push_model` and the target's visible fraction reported before

@@ -462,7 +462,7 @@ SceneModel build_model(const SynthParams& p, int attempt, double cover) {
   for (int i = 0; i < nblob; ++i) {
     Blob bl;
     const double z = r.uniform(2.2, 6.0);
-    bl.center = V(r.uniform(-0.75, 0.75) * z, r.uniform(-0.5, 0.55) * z, z);
+    bl.center = V(r.uniform(-0.75, 0.75) * z, r.uniform(-0.3, 0.55) * z, z);  // sky shows above
     bl.center.y() = std::min(bl.center.y(), m.background.ground_y - 0.2);
     const double s = r.uniform(0.35, 0.9) * (0.6 + 0.15 * z);
     bl.radii = V(s * r.uniform(0.8, 1.3), s * r.uniform(0.7, 1.1), s * 0.6);
