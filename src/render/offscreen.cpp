@@ -15,6 +15,8 @@
 //     They must be exported from the executable (CMakeLists.txt does that).
 //  4. libOSMesa comes before libGL/libOpenGL in the link (CMakeLists.txt), so
 //     the GL entry points VTK calls directly resolve to OSMesa.
+// Also here: ReusedWindow (a per-thread cache of windows, so that VTK's
+// compiled shaders survive between images) and encode_png.
 #include "render/offscreen.hpp"
 
 #include <mutex>
