@@ -105,14 +105,21 @@ void process_scene(Work& w, const BenchOptions& opt, const std::vector<Estimator
   w.pipe_s = pipe_ms / 1e3;
 
   t0 = Clock::now();
-  w.score.completion_iou = metrics::completion_iou(w.result, *target);
-  w.score.hidden_iou = metrics::hidden_iou(w.result, *target);
-  w.score.lines = metrics::line_counts(w.result.lines, sc.branches);
-  w.score.plausibility = metrics::push_plausibility(w.result, sc);
-  w.score.timings_ms = w.result.timings_ms;
-  EstimatorScore primary = score_estimator(est[0].name, w.result, *target, pipe_ms);
-  if (!w.ran) primary.error = w.score.error;
-  w.score.estimators.push_back(primary);
+  try {
+    w.score.completion_iou = metrics::completion_iou(w.result, *target);
+    w.score.hidden_iou = metrics::hidden_iou(w.result, *target);
+    w.score.lines = metrics::line_counts(w.result.lines, sc.branches);
+    w.score.plausibility = metrics::push_plausibility(w.result, sc);
+    w.score.timings_ms = w.result.timings_ms;
+    EstimatorScore primary = score_estimator(est[0].name, w.result, *target, pipe_ms);
+    if (!w.ran) primary.error = w.score.error;
+    w.score.estimators.push_back(primary);
+  } catch (const std::exception& e) {  // e.g. a result mask of the wrong size: scores as no_fruit
+    w.score.error = std::string("metrics: ") + e.what();
+    w.score.completion_iou = w.score.hidden_iou = 0.0;
+    w.score.lines = metrics::line_counts({}, sc.branches);
+    w.score.plausibility = metrics::push_plausibility(PipelineResult{}, sc);
+  }
   w.metrics_s = seconds_since(t0);
 
   t0 = Clock::now();
