@@ -47,7 +47,7 @@ TEST_CASE("a shifted completion mask gives the hand-computed IoUs", "[metrics]")
   CHECK(hidden_iou(r, *s.target()) == Approx(50.0 / 300.0));
 }
 
-TEST_CASE("no fruit scores 0; empty masks; size mismatch throws", "[metrics]") {
+TEST_CASE("no fruit scores 0, empty masks, size mismatch throws", "[metrics]") {
   const Scene s = test::make_scene();
   PipelineResult r;
   r.status = Status::NoFruit;
