@@ -22,5 +22,5 @@ for d in "$out"/*/; do
   grep -q "^$id " "$seeds" || rm -rf "$d"
 done
 unset DISPLAY
-"$bin" synth --out "$out" --seeds "$seeds"
+"$bin" synth --out "$out" --seeds "$seeds" --sheet "$out/contact_sheet.jpg"
 du -sh "$out"

@@ -13,6 +13,7 @@
 
 #include "cli/commands.hpp"
 #include "eval/input_error.hpp"
+#include "sim/contact_sheet.hpp"
 #include "sim/lighting.hpp"
 #include "sim/synth.hpp"
 
@@ -48,7 +49,7 @@ std::vector<Job> read_seeds(const std::string& file, const Intrinsics& K) {
 void register_synth(CLI::App& app) {
   auto* sub = app.add_subcommand("synth", "Render procedural annotated orchard scenes (pushview-scene/1)");
   struct Opts {
-    std::string out, fruit, lighting, level, seeds;
+    std::string out, fruit, lighting, level, seeds, sheet;
     int count = 1;
     uint64_t seed = 1;
     Intrinsics K;
@@ -61,6 +62,7 @@ void register_synth(CLI::App& app) {
   sub->add_option("--lighting", o->lighting, "sunny | overcast | shade | dusk | backlit (default: cycle)");
   sub->add_option("--level", o->level, "occlusion level high | mid | low (default: cycle)");
   sub->add_option("--seeds", o->seeds, "file of 'id fruit lighting level seed' lines (overrides the above)");
+  sub->add_option("--sheet", o->sheet, "also write a contact sheet (one row per lighting) of the scenes made");
   sub->add_option("--width", o->K.width, "image width (D435 colour: 640)");
   sub->add_option("--height", o->K.height, "image height (480)");
   sub->add_option("--fx", o->K.fx, "focal length in px (615)");
@@ -115,6 +117,12 @@ void register_synth(CLI::App& app) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "synth: %zu scenes in %.1f s (%.2f scenes/s), %d outside their band\n", jobs.size(),
                  secs, jobs.size() / secs, outside);
+    if (!o->sheet.empty()) {
+      std::vector<std::string> dirs;
+      for (const auto& j : jobs) dirs.push_back(o->out + "/" + j.id);
+      sim::write_contact_sheet(dirs, o->sheet);
+      std::fprintf(stderr, "synth: contact sheet %s\n", o->sheet.c_str());
+    }
   });
 }
 

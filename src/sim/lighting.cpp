@@ -92,9 +92,9 @@ LightingPreset lighting_preset(const std::string& name) {
     p.sky_top = {0.85, 0.9, 0.98};
     p.sky_horizon = {1.0, 1.0, 1.0};
     p.background_gain = 1.35;
-    p.exposure = 1.15;
+    p.exposure = 1.1;
     p.contrast = 0.95;
-    p.haze = 0.12;
+    p.haze = 0.08;
     p.haze_rgb = {1.0, 0.98, 0.92};
     p.noise_sd = 1.5;
     p.saturation = 0.9;

@@ -458,7 +458,8 @@ SceneModel build_model(const SynthParams& p, int attempt, double cover) {
   m.background.tex_seed = r.seed32();
   m.background.ground_y = r.uniform(1.2, 1.6);
   m.background.ground_rgb = V(0.3, 0.3, 0.18) * r.uniform(0.8, 1.15);
-  const int nblob = r.integer(22, 34);
+  // against the light the sky behind the next row shows more (fewer canopies)
+  const int nblob = p.lighting == "backlit" ? r.integer(10, 16) : r.integer(22, 34);
   for (int i = 0; i < nblob; ++i) {
     Blob bl;
     const double z = r.uniform(2.2, 6.0);
