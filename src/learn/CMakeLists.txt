@@ -5,6 +5,7 @@ find_package(Torch REQUIRED)
 add_library(pushview_learn STATIC
   roi_input.cpp
   synthetic.cpp
+  eval_synthetic.cpp
   unet_completion.cpp
   train.cpp)
 target_include_directories(pushview_learn PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -78,3 +78,22 @@ LatencyStats measure_complete_latency(const UNetCompletion& net, int threads, in
                                       int warmup, int iterations);
 
 }  // namespace pushview::learn
+
+namespace pushview::learn {
+
+// Sec. IV-B accuracy on a synthetic held-out set (images `first` ..
+// `first + count - 1` of seed `seed`, never seen in training when the seed
+// differs from the training seed): mean per-image IoU at 56x56 of the
+// thresholded prediction vs the complete ellipse, the same on the hidden part
+// only, and the IoU of the visible mask itself (no completion) as baseline;
+// also per visible-fraction bin [0.2,0.4), [0.4,0.6), [0.6,0.8), [0.8,1].
+struct SyntheticEval {
+  int images = 0;
+  double iou = 0, hidden_iou = 0, visible_baseline_iou = 0;
+  double bin_iou[4] = {0, 0, 0, 0};
+  int bin_count[4] = {0, 0, 0, 0};
+};
+SyntheticEval evaluate_on_synthetic(const UNetCompletion& net, std::uint64_t seed, int first,
+                                    int count);
+
+}  // namespace pushview::learn
