@@ -3,8 +3,8 @@
 // tree with the sun's shadow map, so that the shadow map only spans the tree
 // (about 1 m) and stays sharp. The ID pass draws everything in one layer.
 // Camera: the OpenCV pinhole of the contract (x right, y down, z forward),
-// principal point through vtkCamera::SetWindowCenter; fx = fy is assumed
-// (fy sets the view angle).
+// principal point through vtkCamera::SetWindowCenter, fy sets the view angle
+// and fx the explicit aspect ratio.
 #include "sim/scene_renderer.hpp"
 
 #include <cmath>
@@ -49,6 +49,9 @@ void setup_camera(vtkCamera* cam, const Intrinsics& K, double far) {
   cam->SetViewAngle(2.0 * std::atan(0.5 * K.height / K.fy) * 180.0 / 3.14159265358979323846);
   // The optical axis lands on pixel (cx, cy): see vtkCamera::ComputeProjectionTransform.
   cam->SetWindowCenter(1.0 - 2.0 * (K.cx + 0.5) / K.width, 2.0 * (K.cy + 0.5) / K.height - 1.0);
+  // Non-square pixels (fx != fy): the horizontal extent follows fx.
+  cam->SetUseExplicitAspectRatio(true);
+  cam->SetExplicitAspectRatio((K.width * K.fy) / (K.height * K.fx));
   cam->SetClippingRange(kNear, far);
 }
 

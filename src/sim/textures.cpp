@@ -98,10 +98,8 @@ cv::Mat foliage_texture(uint32_t seed) {
   const int S = 256;
   cv::Mat a = value_noise(rng, S, S, 26, 26), b = value_noise(rng, S, S, 6, 6);
   cv::Mat m = 0.5 + 0.5 * a.mul(0.6 + 0.8 * b);
-  cv::Mat gaps;
-  cv::threshold(a, gaps, 0.12, 1.0, cv::THRESH_BINARY_INV);
-  cv::GaussianBlur(gaps, gaps, cv::Size(5, 5), 1.5);
-  m -= 0.3 * gaps;
+  cv::Mat shadow = (1.0 - a).mul(1.0 - a);  // soft dark hollows between leaf masses
+  m -= 0.25 * shadow;
   m = cv::min(cv::max(m, 0.05), 1.0);
   cv::Mat hue = value_noise(rng, S, S, 8, 8);
   cv::Mat r = m.mul(0.8 + 0.4 * hue), g = m, bl = m.mul(0.85 + 0.2 * (1 - hue));

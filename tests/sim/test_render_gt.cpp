@@ -53,6 +53,21 @@ TEST_CASE("the render's camera is the contract's pinhole (principal point, focal
   CHECK(id.z_m.at<float>(int(std::lround(fp.y())), int(std::lround(fp.x()))) == Approx(front.z()).margin(0.0015));
 }
 
+TEST_CASE("non-square pixels: fx scales the width, fy the height") {
+  Intrinsics K;
+  K.fx = 580;
+  K.fy = 640;
+  const Eigen::Vector3d c(0.0, 0.0, 0.5);
+  SceneRenderer& r = thread_renderer(K.width, K.height);
+  const cv::Mat mask = r.ids(lone_fruit(c, K), 0).cat == kFruit;
+  const cv::Moments mo = cv::moments(mask, true);
+  REQUIRE(mo.m00 > 100);
+  const double a = 2 * std::sqrt(mo.mu20 / mo.m00), b = 2 * std::sqrt(mo.mu02 / mo.m00);  // ellipse semi-axes
+  const double rr = 0.04 / std::sqrt(0.25 - 0.04 * 0.04);
+  CHECK(a == Approx(K.fx * rr).epsilon(0.02));
+  CHECK(b == Approx(K.fy * rr).epsilon(0.02));
+}
+
 TEST_CASE("synthesised scene: ground truth follows the contract's definitions") {
   SynthParams p;
   p.fruit = "orange";
