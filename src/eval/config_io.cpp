@@ -22,7 +22,8 @@ template <class F> void visit(FruitProfile& p, F&& f) {
 template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("apple", c.apple); f("lemon", c.lemon); f("orange", c.orange);
   f("valley_fraction", c.valley_fraction); f("adaptive_sat_fraction", c.adaptive_sat_fraction);
-  f("min_blob_area_px", c.min_blob_area_px); f("open_kernel_px", c.open_kernel_px);
+  f("min_blob_area_px", c.min_blob_area_px); f("min_fill_ratio", c.min_fill_ratio);
+  f("max_candidates", c.max_candidates); f("open_kernel_px", c.open_kernel_px);
   f("merge_depth_m", c.merge_depth_m); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {

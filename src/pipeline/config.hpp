@@ -30,12 +30,16 @@ struct FruitProfile {
 };
 
 struct FruitSegmentationConfig {
-  FruitProfile apple{170, 12, 14, 110, 40, 0.075};   // red to green-red (hue wraps)
-  FruitProfile lemon{20, 36, 9, 120, 50, 0.065};
-  FruitProfile orange{6, 22, 9, 140, 50, 0.075};
+  // Floors are low so that shaded and backlit fruit (dark, less saturated)
+  // stay in; the histogram then raises the saturation threshold per image.
+  FruitProfile apple{168, 11, 14, 70, 20, 0.075};   // red to green-red (hue wraps through 0)
+  FruitProfile lemon{19, 34, 9, 75, 20, 0.065};     // yellow; leaves start above ~34
+  FruitProfile orange{9, 21, 9, 80, 20, 0.075};
   double valley_fraction = 0.15;    // histogram level that ends the fruit's hue band
   double adaptive_sat_fraction = 0.45;  // S threshold = max(sat_min, this * S median of hue band)
   int min_blob_area_px = 150;       // smaller blobs are noise, not fruit
+  double min_fill_ratio = 0.3;      // blob area / bbox area: fruit pieces are compact
+  int max_candidates = 4;           // fruits whose occlusion is estimated for the target choice
   int open_kernel_px = 3;           // morphological opening before blob extraction
   double merge_depth_m = 0.04;      // blobs of one fruit cut by an occluder: depth within this
   double min_depth_m = 0.1, max_depth_m = 3.0;  // valid fruit depth range

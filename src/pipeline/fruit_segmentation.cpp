@@ -59,15 +59,41 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
   HueBand band;
   band.lo = wrap180(peak - lo - 1);  // one bin of slack on each side
   band.hi = wrap180(peak + hi + 1);
-  // Saturation threshold follows the lighting: a fraction of the median
-  // saturation of the in-band pixels, floored by the profile.
+  // Saturation threshold follows the lighting: when the in-band pixels
+  // split into two well-separated saturation modes (fruit against bark or
+  // dry leaves of a similar hue), Otsu's threshold between them; otherwise a
+  // fraction of their median. Floored by the profile either way.
+  double shist[256] = {0};
+  double n = 0;
   std::vector<float> sats;
   for (int r = 0; r < hsv.rows; ++r) {
     const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
     for (int c = 0; c < hsv.cols; ++c)
-      if (row[c][1] >= smin && row[c][2] >= vmin && hue_in(row[c][0], band.lo, band.hi)) sats.push_back(row[c][1]);
+      if (row[c][1] >= smin && row[c][2] >= vmin && hue_in(row[c][0], band.lo, band.hi)) {
+        shist[row[c][1]] += 1, n += 1;
+        sats.push_back(row[c][1]);
+      }
   }
-  band.sat_min = std::max(p.sat_min, cfg.adaptive_sat_fraction * median_of(sats));
+  double thr = cfg.adaptive_sat_fraction * median_of(sats);
+  if (n > 0) {
+    double total = 0;
+    for (int i = 0; i < 256; ++i) total += i * shist[i];
+    double w0 = 0, sum0 = 0, best_var = -1;
+    int best_t = 0;
+    for (int t = 0; t < 255; ++t) {
+      w0 += shist[t], sum0 += t * shist[t];
+      const double w1 = n - w0;
+      if (w0 < 1 || w1 < 1) continue;
+      const double m0 = sum0 / w0, m1 = (total - sum0) / w1;
+      const double var = w0 * w1 * (m0 - m1) * (m0 - m1);
+      if (var > best_var) best_var = var, best_t = t;
+    }
+    double w = 0, s0 = 0;
+    for (int i = 0; i <= best_t; ++i) w += shist[i], s0 += i * shist[i];
+    const double m0 = w > 0 ? s0 / w : 0, m1 = n - w > 0 ? (total - s0) / (n - w) : 0;
+    if (m1 - m0 > 60 && (n - w) > 0.1 * n) thr = std::max(thr, double(best_t + 1));
+  }
+  band.sat_min = std::max(p.sat_min, thr);
   band.val_min = p.val_min;
   return band;
 }
@@ -124,12 +150,13 @@ struct Candidate {
 };
 
 // Blob search on one profile at reduced resolution: band, opening, pieces,
-// merging of the pieces one occluder cut apart. Returns the best fruit.
-std::optional<Candidate> best_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Mat& valid,
+// merging of the pieces one occluder cut apart. Returns every fruit found.
+std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Mat& valid,
                                         double fx, int scale, FruitType t, const FruitSegmentationConfig& cfg) {
   const FruitProfile& prof = profile_for(cfg, t);
+  std::vector<Candidate> found;
   auto band = derive_hue_band(hsv, prof, cfg);
-  if (!band) return std::nullopt;
+  if (!band) return found;
   cv::Mat mask = band_mask(hsv, *band);
   if (cfg.open_kernel_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::Mat());
   cv::Mat labels, stats, centroids;
@@ -156,9 +183,8 @@ std::optional<Candidate> best_candidate(const cv::Mat& hsv, const cv::Mat& depth
   }
   std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.area > b.area; });
   const cv::Point2d centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
-  const double r_max = cv::norm(centre);
+  const double sigma = 0.35 * 2.0 * cv::norm(centre);  // centrality falls off over a third of the diagonal
   std::vector<bool> used(pieces.size(), false);
-  std::optional<Candidate> best;
   for (size_t i = 0; i < pieces.size(); ++i) {
     if (used[i]) continue;
     used[i] = true;
@@ -176,9 +202,10 @@ std::optional<Candidate> best_candidate(const cv::Mat& hsv, const cv::Mat& depth
       area += pieces[k].area;
     }
     if (area * a2 < cfg.min_blob_area_px) continue;
+    if (area < cfg.min_fill_ratio * bb.area()) continue;  // not compact: bark or leaf edges, not a fruit
     const cv::Point2d c(bb.x + 0.5 * bb.width, bb.y + 0.5 * bb.height);
-    const double score = area * a2 * (1.0 - 0.5 * cv::norm(c - centre) / r_max);
-    if (best && score <= best->score) continue;
+    const double r = cv::norm(c - centre);
+    const double score = area * a2 * std::exp(-0.5 * r * r / (sigma * sigma));
     Candidate cand{t, *band, cv::Mat::zeros(mask.size(), CV_8UC1), bb, score};
     for (int r = bb.y; r < bb.y + bb.height; ++r) {
       const int* lr = labels.ptr<int>(r);
@@ -186,17 +213,21 @@ std::optional<Candidate> best_candidate(const cv::Mat& hsv, const cv::Mat& depth
       for (int cc = bb.x; cc < bb.x + bb.width; ++cc)
         if (std::find(members.begin(), members.end(), lr[cc]) != members.end()) o[cc] = 255;
     }
-    best = std::move(cand);
+    found.push_back(std::move(cand));
   }
-  return best;
+  return found;
 }
 
 }  // namespace
 
-std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
-                                              const FruitSegmentationConfig& cfg, std::optional<FruitType> type) {
+FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Size& small_size, int kScale,
+                           const Candidate& best, const FruitSegmentationConfig& cfg);
+
+std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                                const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
+                                                int max_candidates) {
   // Search at half resolution (a fruit is tens of pixels across), refine the
-  // chosen fruit at full resolution around it.
+  // kept fruits at full resolution around them.
   constexpr int kScale = 2;
   cv::Mat hsv_s, depth_s;
   cv::resize(hsv, hsv_s, cv::Size(hsv.cols / kScale, hsv.rows / kScale), 0, 0, cv::INTER_NEAREST);
@@ -204,13 +235,40 @@ std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat&
   const cv::Mat valid_s = (depth_s > cfg.min_depth_m) & (depth_s < cfg.max_depth_m);
   std::vector<FruitType> types = type ? std::vector<FruitType>{*type}
                                       : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
-  std::optional<Candidate> best;
+  std::vector<Candidate> all;
   for (FruitType t : types) {
-    auto c = best_candidate(hsv_s, depth_s, valid_s, K.fx, kScale, t, cfg);
-    if (c && (!best || c->score > best->score)) best = std::move(c);
+    auto c = candidates_for(hsv_s, depth_s, valid_s, K.fx, kScale, t, cfg);
+    for (auto& x : c) all.push_back(std::move(x));
   }
-  if (!best) return std::nullopt;
+  std::sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+  std::vector<FruitBlob> out;
+  std::vector<cv::Rect> taken;
+  for (const auto& c : all) {
+    if (static_cast<int>(out.size()) >= max_candidates) break;
+    // The same fruit seen through two overlapping profiles counts once.
+    bool dup = false;
+    for (const auto& r : taken) dup |= (r & c.small_bbox).area() > 0.5 * std::min(r.area(), c.small_bbox.area());
+    if (dup) continue;
+    FruitBlob b = refine_candidate(hsv, depth_m, hsv_s.size(), kScale, c, cfg);
+    if (b.area_px < cfg.min_blob_area_px) continue;
+    b.score = c.score;
+    taken.push_back(c.small_bbox);
+    out.push_back(std::move(b));
+  }
+  return out;
+}
 
+std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                              const FruitSegmentationConfig& cfg, std::optional<FruitType> type) {
+  auto c = segment_fruit_candidates(hsv, depth_m, K, cfg, type, 1);
+  if (c.empty()) return std::nullopt;
+  return std::move(c.front());
+}
+
+FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Size& small_size, int kScale,
+                           const Candidate& cand, const FruitSegmentationConfig& cfg) {
+  const Candidate* best = &cand;
+  const cv::Size hsv_s_size = small_size;
   // Full resolution inside the candidate's box (plus a margin): the band's
   // pixels connected to the candidate.
   const cv::Rect img(0, 0, hsv.cols, hsv.rows);
@@ -224,7 +282,7 @@ std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat&
     cv::morphologyEx(local, local, cv::MORPH_OPEN,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px)));
   cv::Mat seed;
-  cv::resize(best->small_mask, seed, cv::Size(hsv_s.cols * kScale, hsv_s.rows * kScale), 0, 0, cv::INTER_NEAREST);
+  cv::resize(best->small_mask, seed, cv::Size(hsv_s_size.width * kScale, hsv_s_size.height * kScale), 0, 0, cv::INTER_NEAREST);
   cv::copyMakeBorder(seed, seed, 0, hsv.rows - seed.rows, 0, hsv.cols - seed.cols, cv::BORDER_CONSTANT, 0);
   cv::Mat labels;
   const int n = cv::connectedComponents(local, labels, 8, CV_32S);
@@ -249,7 +307,7 @@ std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat&
   }
   fill_small_holes(mbox, 0.03);
   blob.area_px = cv::countNonZero(mbox);
-  if (blob.area_px < cfg.min_blob_area_px) return std::nullopt;
+  if (blob.area_px < cfg.min_blob_area_px) return blob;
   blob.bbox = cv::boundingRect(mbox) + box.tl();
   std::vector<float> zs;
   for (int r = blob.bbox.y; r < blob.bbox.y + blob.bbox.height; ++r)

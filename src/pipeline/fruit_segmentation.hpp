@@ -2,15 +2,15 @@
 // hue/saturation histograms per fruit profile, connected blobs, and the
 // choice of the target fruit.
 //
-// Target rule (documented in README): among the blobs of every profile (or
-// of the requested type only), pieces of one fruit that an occluder cut
-// apart are merged (same depth within merge_depth_m, closer than the
-// profile's diameter); the target is the fruit with the largest visible area
-// weighted by centrality, area * (1 - 0.5 * r / r_max), r the distance of its
-// centre to the image centre.
+// Candidates: among the blobs of every profile (or of the requested type
+// only), pieces of one fruit that an occluder cut apart are merged (same
+// depth within merge_depth_m, together no larger than the profile's
+// diameter); blobs larger than a fruit or not compact are dropped. The
+// target among the candidates is chosen in pipeline.cpp (target_choice).
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -31,6 +31,7 @@ struct FruitBlob {
   double area_px = 0;
   double depth_median_m = 0;  // D_f: median depth of the segmented pixels
   HueBand band;
+  double score = 0;  // area weighted by centrality, the first ranking of candidates
 };
 
 const FruitProfile& profile_for(const FruitSegmentationConfig& cfg, FruitType t);
@@ -43,7 +44,14 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
 // Binary mask of the pixels inside a band (CV_8UC1, 0/255).
 cv::Mat band_mask(const cv::Mat& hsv, const HueBand& band);
 
-// The whole stage. `type` restricts the search to one profile.
+// Every fruit found (at most max_candidates, best ranked first by area
+// weighted by centrality, area * exp(-r^2 / 2 sigma^2), sigma a third of the
+// image diagonal). `type` restricts the search to one profile.
+std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                                const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
+                                                int max_candidates);
+
+// The best-ranked candidate only.
 std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
                                               const FruitSegmentationConfig& cfg,
                                               std::optional<FruitType> type);

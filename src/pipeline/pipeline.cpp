@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/branch_segmentation.hpp"
+#include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_segmentation.hpp"
 #include "pipeline/hough2d.hpp"
 #include "pipeline/hough3d.hpp"
@@ -70,53 +71,32 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
   clock.lap("hough3d");
 }
 
-}  // namespace
-
-PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const CompletionEstimator& completion) {
-  if (f.bgr.empty() || f.bgr.type() != CV_8UC3) throw std::invalid_argument("run_pipeline: bgr must be CV_8UC3");
-  if (f.depth_m.type() != CV_32FC1 || f.depth_m.size() != f.bgr.size())
-    throw std::invalid_argument("run_pipeline: depth_m must be CV_32FC1 of the image's size");
-  if (!f.K.valid()) throw std::invalid_argument("run_pipeline: invalid intrinsics");
-
-  PipelineResult r;
-  StageClock clock(r);
-  cv::Mat hsv;
-  cv::cvtColor(f.bgr, hsv, cv::COLOR_BGR2HSV);
-
-  // Sec. IV-A: the visible fruit M and its depth D_f.
-  const auto type = cfg.has_fruit_type ? std::optional<FruitType>(cfg.fruit_type) : std::nullopt;
-  const std::optional<FruitBlob> blob = segment_target_fruit(hsv, f.depth_m, f.K, cfg.fruit, type);
-  clock.lap("fruit_segmentation");
-  if (!blob) {
-    r.status = Status::NoFruit;
-    if (cfg.always_detect_lines) detect_lines(r, hsv, f, cv::Mat(), cfg.fruit.max_depth_m, cfg, clock);
-    clock.finish();
-    return r;
-  }
-  const double z_vis = blob->depth_median_m;
-  const double prior_px = profile_for(cfg.fruit, blob->type).diameter_m * f.K.fx / z_vis;
+// Sec. IV-B to VI-A for one segmented fruit: ROI, completion, occlusion
+// ratio and view gradient, centre and size in 3D, view frustum.
+FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const PipelineConfig& cfg,
+                            const CompletionEstimator& completion) {
+  const double z_vis = blob.depth_median_m;
+  const double prior_px = profile_for(cfg.fruit, blob.type).diameter_m * f.K.fx / z_vis;
 
   // Eq. (crop): the ROI D'_M, and what stands in front of the fruit in it.
-  const cv::Rect roi = choose_roi(blob->bbox, prior_px, cfg.roi);
+  const cv::Rect roi = choose_roi(blob.bbox, prior_px, cfg.roi);
   CompletionInput cin;
-  cin.visible_mask = crop_roi(blob->mask, roi);
+  cin.visible_mask = crop_roi(blob.mask, roi);
   cin.depth_m = crop_roi(f.depth_m, roi);
   cin.fruit_depth_m = z_vis;
   cin.expected_diameter_px = prior_px;
   cin.occluder_mask = occluder_mask(cin.depth_m, cin.visible_mask, roi, f.bgr.size(), z_vis,
-                                    0.5 * profile_for(cfg.fruit, blob->type).diameter_m);
-  clock.lap("roi");
+                                    0.5 * profile_for(cfg.fruit, blob.type).diameter_m);
 
   // Sec. IV-B: the completed fruit M-hat', reinserted by r.
   const CompletionOutput cout = completion.complete(cin);
   cv::Mat full_roi = cout.full_mask.empty() ? cin.visible_mask.clone() : cout.full_mask;
-  clock.lap("completion");
 
   // Sec. V-A: occlusion ratio and view gradient.
   const ViewGradient g = view_gradient(cin.visible_mask, full_roi, cfg.view_gradient);
   FruitEstimate fruit;
-  fruit.type = blob->type;
-  fruit.mask_visible = blob->mask;
+  fruit.type = blob.type;
+  fruit.mask_visible = blob.mask;
   fruit.mask_full = cv::Mat::zeros(f.bgr.size(), CV_8UC1);
   reinsert_roi(full_roi, roi, fruit.mask_full);
   fruit.roi = roi;
@@ -136,23 +116,78 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   fruit.size_m = {fruit.size_px.x() * z_c / f.K.fx, fruit.size_px.y() * z_c / f.K.fy};
   // Sec. VI-A: the view frustum.
   fruit.frustum = make_view_frustum(fruit.center_m, fruit.size_m, cfg.line_decision.frustum_margin);
-  clock.lap("view_gradient");
+  return fruit;
+}
+
+// Target rule: the method is for occluded fruit, so among the candidates
+// the occluded ones (by the geometric completion, r_o) come first; among
+// those, and otherwise among all, the largest completed area weighted by
+// centrality (the camera is pointed at the fruit of interest).
+const FruitBlob* choose_target(const std::vector<FruitBlob>& candidates, const Frame& f, const PipelineConfig& cfg) {
+  if (candidates.size() <= 1) return candidates.empty() ? nullptr : &candidates.front();
+  const EllipseCompletion quick(cfg.ellipse);
+  const FruitBlob* best = nullptr;
+  bool best_occluded = false;
+  double best_score = -1;
+  for (const auto& c : candidates) {
+    const FruitEstimate e = analyse_fruit(c, f, cfg, quick);
+    const double full = cv::countNonZero(e.mask_full);
+    const double score = c.score * full / std::max(1.0, c.area_px);
+    const bool better = (e.occluded && !best_occluded) || (e.occluded == best_occluded && score > best_score);
+    if (!best || better) best = &c, best_occluded = e.occluded, best_score = score;
+  }
+  return best;
+}
+
+}  // namespace
+
+PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const CompletionEstimator& completion) {
+  if (f.bgr.empty() || f.bgr.type() != CV_8UC3) throw std::invalid_argument("run_pipeline: bgr must be CV_8UC3");
+  if (f.depth_m.type() != CV_32FC1 || f.depth_m.size() != f.bgr.size())
+    throw std::invalid_argument("run_pipeline: depth_m must be CV_32FC1 of the image's size");
+  if (!f.K.valid()) throw std::invalid_argument("run_pipeline: invalid intrinsics");
+
+  PipelineResult r;
+  StageClock clock(r);
+  cv::Mat hsv;
+  cv::cvtColor(f.bgr, hsv, cv::COLOR_BGR2HSV);
+
+  // Sec. IV-A: the visible fruit M and its depth D_f.
+  const auto type = cfg.has_fruit_type ? std::optional<FruitType>(cfg.fruit_type) : std::nullopt;
+  const std::vector<FruitBlob> candidates =
+      segment_fruit_candidates(hsv, f.depth_m, f.K, cfg.fruit, type, std::max(1, cfg.fruit.max_candidates));
+  clock.lap("fruit_segmentation");
+  const FruitBlob* blob = choose_target(candidates, f, cfg);
+  clock.lap("target_choice");
+  if (!blob) {
+    r.status = Status::NoFruit;
+    if (cfg.always_detect_lines) detect_lines(r, hsv, f, cv::Mat(), cfg.fruit.max_depth_m, cfg, clock);
+    clock.finish();
+    return r;
+  }
+  const FruitEstimate fruit = analyse_fruit(*blob, f, cfg, completion);
+  clock.lap("completion_view_gradient");
   r.fruit = fruit;
+  const double z_c = fruit.center_m.z();
+  const double z_vis = fruit.visible_depth_m;
 
   // Sec. V-B, Algorithm 1: branch lines (also for an unoccluded fruit, so
   // that every frame reports the branches it sees).
   const double max_depth = z_c + cfg.branch.max_depth_behind_fruit_m;
-  if (fruit.occluded || cfg.always_detect_lines) detect_lines(r, hsv, f, blob->mask, max_depth, cfg, clock);
+  cv::Mat fruit_pixels = blob->mask.clone();  // no fruit is a branch
+  for (const auto& c : candidates) fruit_pixels |= c.mask;
+  if (fruit.occluded || cfg.always_detect_lines) detect_lines(r, hsv, f, fruit_pixels, max_depth, cfg, clock);
 
   // Sec. VI, Algorithm 2 and the push action.
-  const int best = decide_push_line(r.lines, fruit.frustum, g.o_f, f.K, cfg.line_decision);
+  const Eigen::Vector2d o_f = fruit.view_gradient;
+  const int best = decide_push_line(r.lines, fruit.frustum, o_f, f.K, cfg.line_decision);
   if (!fruit.occluded) {
     r.status = Status::NotOccluded;
   } else if (best < 0) {
     r.status = Status::NoBranch;
   } else {
     const double d_push = push_distance(blob->mask, z_vis, f.K);
-    r.push = plan_push(r.lines[static_cast<size_t>(best)], best, fruit.frustum, g.o_f, d_push, f.K, cfg.push);
+    r.push = plan_push(r.lines[static_cast<size_t>(best)], best, fruit.frustum, o_f, d_push, f.K, cfg.push);
     r.status = Status::Ok;
   }
   clock.lap("line_decision_push");
