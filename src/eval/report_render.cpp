@@ -63,6 +63,8 @@ ReportPlots render_report_plots(const std::vector<SceneScore>& scenes,
              {"_segmentation", "_seg"}, {"segmentation", "seg"}, {"line_decision_push", "decision+push"},
              {"view_gradient", "view_grad"}, {"completion", "complet."}})
       if (auto pos = label.find(from); pos != std::string::npos) label.replace(pos, from.size(), to);
+    if (label == "target_choice") label = "target";
+    if (label.size() > 12) label = label.substr(0, 11) + ".";
     stages.push_back(label);
     ms.x.push_back(double(stages.size() - 1));
     ms.y.push_back(v);
