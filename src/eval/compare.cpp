@@ -52,10 +52,14 @@ void flatten(const json& j, const std::string& prefix, std::map<std::string, std
   }
 }
 
-std::string delta_cell(const std::optional<double>& a, const std::optional<double>& b) {
+// B − A; green when B is better (higher, or lower with lower_is_better).
+// Differences below the shown precision count as none.
+std::string delta_cell(const std::optional<double>& a, const std::optional<double>& b, bool lower_is_better = false) {
   if (!a || !b) return "<td data-v=\"0\">&ndash;</td>";
-  const double d = *b - *a;
-  const char* cls = d > 1e-9 ? "good" : d < -1e-9 ? "bad" : "";
+  double d = *b - *a;
+  if (std::abs(d) < 5e-4) d = 0.0;
+  const double better = lower_is_better ? -d : d;
+  const char* cls = better > 0 ? "good" : better < 0 ? "bad" : "";
   return "<td data-v=\"" + num(d, 6) + "\"><span class=\"" + cls + "\">" + html::signed_num(d) + "</span></td>";
 }
 
@@ -90,14 +94,15 @@ void group_table(std::ostringstream& o, const BenchOutput& a, const BenchOutput&
   };
   o << "<h3>By " << to_string(by) << "</h3><table class=\"sortable\"><thead><tr><th>" << to_string(by)
     << "</th><th>scenes A/B</th>";
-  for (const auto& m : summary_metric_names()) o << "<th>" << m << " A</th><th>B</th><th>&Delta;</th>";
+  for (const auto& m : summary_metric_names()) o << "<th>" << m << "<br>A &rarr; B</th><th>&Delta;</th>";
   o << "</tr></thead><tbody>";
   for (const auto& k : keys) {
     const Summary sa = find(ga, k), sb = find(gb, k);
     o << "<tr><td>" << escape(k) << "</td><td>" << sa.scenes << "/" << sb.scenes << "</td>";
     for (const auto& m : summary_metric_names()) {
       const auto va = summary_value(sa, m), vb = summary_value(sb, m);
-      o << val_cell(va) << val_cell(vb) << delta_cell(va, vb);
+      o << "<td data-v=\"" << (vb ? num(vb, 6) : std::string("-1e9")) << "\">" << num(va) << " &rarr; " << num(vb)
+        << "</td>" << delta_cell(va, vb);
     }
     o << "</tr>";
   }
@@ -147,7 +152,7 @@ std::string compare_html(const BenchOutput& a, const BenchOutput& b, bool plots)
       return x.meta["time_split_s"]["wall_total"].get<double>();
     return std::nullopt;
   };
-  o << "<tr><td>bench wall s</td>" << val_cell(wall(a), 1) << val_cell(wall(b), 1) << delta_cell(wall(a), wall(b))
+  o << "<tr><td>bench wall s</td>" << val_cell(wall(a), 1) << val_cell(wall(b), 1) << delta_cell(wall(a), wall(b), true)
     << "</tr></tbody></table></div>";
 
   const auto diffs = config_differences(a.meta.value("config", json::object()), b.meta.value("config", json::object()));
