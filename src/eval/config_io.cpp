@@ -17,6 +17,7 @@ using nlohmann::json;
 
 template <class F> void visit(FruitProfile& p, F&& f) {
   f("hue_lo", p.hue_lo); f("hue_hi", p.hue_hi); f("max_hue_half_width", p.max_hue_half_width);
+  f("hue_slack", p.hue_slack);
   f("sat_min", p.sat_min); f("val_min", p.val_min); f("diameter_m", p.diameter_m);
 }
 template <class F> void visit(FruitSegmentationConfig& c, F&& f) {

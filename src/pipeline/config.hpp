@@ -24,6 +24,7 @@ bool parse_fruit_type(const std::string& name, FruitType* out);
 struct FruitProfile {
   double hue_lo = 0, hue_hi = 180;  // search window; lo > hi wraps through 0 (red)
   double max_hue_half_width = 12;   // clamp of the histogram-derived half width
+  double hue_slack = 1;             // bins added beyond the valley (2-3 measured worse on benchmarks/scenes)
   double sat_min = 90;              // floor of the saturation threshold
   double val_min = 35;              // floor of the value threshold
   double diameter_m = 0.075;        // typical diameter, a prior for ROI and merging
@@ -32,9 +33,9 @@ struct FruitProfile {
 struct FruitSegmentationConfig {
   // Floors are low so that shaded and backlit fruit (dark, less saturated)
   // stay in; the histogram then raises the saturation threshold per image.
-  FruitProfile apple{168, 11, 14, 70, 20, 0.075};   // red to green-red (hue wraps through 0)
-  FruitProfile lemon{19, 34, 9, 75, 20, 0.065};     // yellow; leaves start above ~34
-  FruitProfile orange{9, 21, 9, 80, 20, 0.075};
+  FruitProfile apple{168, 11, 14, 1, 70, 20, 0.075};   // red to green-red (hue wraps through 0)
+  FruitProfile lemon{19, 34, 9, 1, 75, 20, 0.065};     // yellow; leaves start above ~34
+  FruitProfile orange{9, 21, 9, 1, 80, 20, 0.075};
   double valley_fraction = 0.15;    // histogram level that ends the fruit's hue band
   double adaptive_sat_fraction = 0.45;  // S threshold = max(sat_min, this * S median of hue band)
   int min_blob_area_px = 150;       // smaller blobs are noise, not fruit
@@ -80,12 +81,12 @@ struct BranchSegmentationConfig {
 struct Hough2DConfig {
   double rho_res_px = 1.0;
   double theta_res_rad = 0.0174533;  // 1 degree
-  int threshold = 30;
-  double min_length_px = 35;
+  int threshold = 20;
+  double min_length_px = 25;  // short: a curved branch is a chain of short straight pieces
   double max_gap_px = 8;
   double rho_th_px = 25;             // paper, Sec. VII (15-25 in other scenes)
   double theta_th_rad = 0.5235988;   // pi/6, paper Sec. VII
-  int max_segments = 30;             // longest kept; bounds the 3D stage's work
+  int max_segments = 40;             // longest kept; bounds the 3D stage's work
 };
 
 // Algorithm 1: the 3D extension of the Hough transform.
@@ -94,7 +95,7 @@ struct Hough3DConfig {
   double extent_margin_px = 10;    // and whose projection falls along the 2D segment
   double cell_m = 0.005;           // the in-plane raster ("new 2D image") cell
   int threshold = 6;               // second Hough votes, in cells
-  double min_length_m = 0.04;
+  double min_length_m = 0.03;
   double max_gap_m = 0.02;
   int point_stride = 2;            // every 2nd pixel in u and v: 4x faster, same accuracy
   double merge_angle_rad = 0.17;   // 3D duplicates: within ~10 degrees and

@@ -57,8 +57,9 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
   while (lo < maxw && hue_in(wrap180(peak - lo - 1), p.hue_lo, p.hue_hi) && smooth[wrap180(peak - lo - 1)] > level) ++lo;
   while (hi < maxw && hue_in(wrap180(peak + hi + 1), p.hue_lo, p.hue_hi) && smooth[wrap180(peak + hi + 1)] > level) ++hi;
   HueBand band;
-  band.lo = wrap180(peak - lo - 1);  // one bin of slack on each side
-  band.hi = wrap180(peak + hi + 1);
+  const int slack = static_cast<int>(p.hue_slack);
+  band.lo = wrap180(peak - lo - slack);
+  band.hi = wrap180(peak + hi + slack);
   // Saturation threshold follows the lighting: when the in-band pixels
   // split into two well-separated saturation modes (fruit against bark or
   // dry leaves of a similar hue), Otsu's threshold between them; otherwise a
