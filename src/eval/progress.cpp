@@ -47,7 +47,7 @@ void Progress::tick(int n) {
   if (finished_) return;
   const auto now = std::chrono::steady_clock::now();
   if (tty_) {
-    if (done_ == total_ || now - last_draw_ > std::chrono::milliseconds(100)) {
+    if (done_ < total_ && now - last_draw_ > std::chrono::milliseconds(100)) {  // finish() draws 100 %
       last_draw_ = now;
       print_locked(false);
     }
