@@ -25,7 +25,7 @@ void register_train_completion(CLI::App& app) {
   sub->add_option("--out", args->out, "output prefix: writes OUT.pt and OUT.json")->required();
   sub->add_option("--images", args->opt.images, "synthetic images (paper: 100)")->capture_default_str();
   sub->add_option("--epochs", args->opt.epochs, "training epochs")->capture_default_str();
-  sub->add_option("--width", args->opt.width, "base filters (paper: 32)")->capture_default_str();
+  sub->add_option("--width", args->opt.width, "base filters (paper: 32; default 8, see models/README.md)")->capture_default_str();
   sub->add_option("--seed", args->opt.seed, "data, init and shuffling seed")->capture_default_str();
   sub->add_option("--threads", args->opt.threads, "LibTorch threads (1 = bit-reproducible)")
       ->capture_default_str();

@@ -14,7 +14,10 @@ struct TrainOptions {
   int images = 100;              // the paper's dataset size
   double val_fraction = 0.3;     // the paper's 70:30 split
   int epochs = 40;
-  int width = 32;                // base filters (paper: 32)
+  // Base filters. Paper: 32 (7.8 M parameters). Default 8 (0.49 M): measured
+  // ~1.3 ms per ROI on one thread vs ~15-30 ms at 32, with the same or better
+  // validation IoU on the synthetic sets (models/README.md has the table).
+  int width = 8;
   std::uint64_t seed = 1;
   int threads = 1;               // intra-op threads; 1 = bit-reproducible
   int batch = 16;
