@@ -182,3 +182,14 @@ TEST_CASE("missing and corrupt weight files give an InputError naming the file")
   CHECK_THROWS_AS(UNetCompletion::load((dir / "ok.pt").string()), pushview::InputError);
   fs::remove_all(dir);
 }
+
+TEST_CASE("the shipped model loads and completes held-out synthetic fruits") {
+  const std::string path = std::string(PUSHVIEW_MODELS_DIR) + "/unet.pt";
+  REQUIRE(fs::exists(path));
+  auto net = UNetCompletion::load(path);
+  CHECK(net->width() == 8);
+  const auto e = evaluate_on_synthetic(*net, 777, 0, 60);
+  CHECK(e.images == 60);
+  CHECK(e.iou > 0.93);
+  CHECK(e.iou > e.visible_baseline_iou + 0.15);
+}
