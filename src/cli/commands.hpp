@@ -8,6 +8,7 @@
 namespace pushview::cli {
 
 void register_run(CLI::App& app);          // cmd_run.cpp      (issue: core)
+void register_config(CLI::App& app);       // cmd_config.cpp   (issue: core)
 void register_synth(CLI::App& app);        // cmd_synth.cpp    (issue: scenes)
 void register_push_sim(CLI::App& app);     // cmd_push_sim.cpp (issue: scenes)
 void register_validate(CLI::App& app);     // cmd_validate.cpp (issue: scenes)

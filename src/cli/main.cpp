@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "pushview 0.1.0");
   namespace c = pushview::cli;
   c::register_run(app);
+  c::register_config(app);
   c::register_synth(app);
   c::register_push_sim(app);
   c::register_validate(app);

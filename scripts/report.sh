@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# README command (1): set up, build, and produce the benchmark report on
+# benchmarks/scenes: reports/latest/report.html (with the U-Net completion
+# side by side with the ellipse when a model is available).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/build.sh
+BUILD_DIR=${PUSHVIEW_BUILD_DIR:-build}
+PV="$BUILD_DIR/pushview"
+OUT=${OUT:-reports/latest}
+MODEL=models/unet_completion.pt
+unset DISPLAY
+also=()
+if [ -f "$MODEL" ]; then
+  also=(--also-completion unet)
+else
+  echo "report: $MODEL missing; training it (pushview train-completion)"
+  "$PV" train-completion --out "$MODEL" && also=(--also-completion unet)
+fi
+"$PV" bench --scenes benchmarks/scenes --out "$OUT" "${also[@]}"
+echo "report: open $OUT/report.html"
