@@ -8,7 +8,7 @@ bash scripts/build.sh
 BUILD_DIR=${PUSHVIEW_BUILD_DIR:-build}
 PV="$BUILD_DIR/pushview"
 OUT=${OUT:-reports/latest}
-MODEL=models/unet_completion.pt
+MODEL=models/unet.pt
 unset DISPLAY
 also=()
 if [ -f "$MODEL" ]; then

@@ -5,3 +5,4 @@ target_include_directories(pushview_eval PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pushview_eval PUBLIC pushview_pipeline pushview_render opencv_imgcodecs
                       nlohmann_json::nlohmann_json spdlog::spdlog TBB::tbb Threads::Threads)
 target_compile_options(pushview_eval PRIVATE ${PUSHVIEW_WARNINGS})
+target_compile_definitions(pushview_eval PRIVATE PUSHVIEW_VERSION="${PROJECT_VERSION}")

@@ -14,7 +14,7 @@ namespace pushview {
 struct RunConfig {
   PipelineConfig pipeline;
   std::string completion = "ellipse";                 // "ellipse" | "unet"
-  std::string unet_model = "models/unet_completion.pt";  // relative to the working directory
+  std::string unet_model = "models/unet.pt";  // the shipped model (models/README.md), relative to the working directory
 };
 
 // Throws InputError(path, problem) for a missing file, invalid JSON, an
