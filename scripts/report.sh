@@ -8,14 +8,14 @@ bash scripts/build.sh
 BUILD_DIR=${PUSHVIEW_BUILD_DIR:-build}
 PV="$BUILD_DIR/pushview"
 OUT=${OUT:-reports/latest}
-MODEL=models/unet.pt
+MODEL=models/unet.pt  # the default completion; the ellipse runs beside it
 unset DISPLAY
 also=()
 if [ -f "$MODEL" ]; then
-  also=(--also-completion unet)
+  also=(--also-completion ellipse)
 else
   echo "report: $MODEL missing; training it (pushview train-completion)"
-  "$PV" train-completion --out "$MODEL" && also=(--also-completion unet)
+  "$PV" train-completion --out "${MODEL%.pt}"  # the paper-size set, about a minute && also=(--also-completion ellipse)
 fi
 "$PV" bench --scenes benchmarks/scenes --out "$OUT" "${also[@]}"
 echo "report: open $OUT/report.html"

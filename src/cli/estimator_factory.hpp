@@ -13,4 +13,8 @@ namespace pushview::cli {
 // build has no LibTorch.
 std::shared_ptr<const CompletionEstimator> make_estimator(const RunConfig& cfg);
 
+// A relative weights path is tried in the working directory, then beside the
+// executable, one level above it, and in the source tree.
+std::string resolve_model_path(const std::string& path);
+
 }  // namespace pushview::cli

@@ -190,13 +190,16 @@ void finish_scene(Work& w, const BenchOptions& opt, const metrics::PushSimulator
 std::vector<Estimator> make_estimators(const BenchOptions& opt, const EstimatorFactory& make) {
   if (!make) throw std::invalid_argument("run_bench: no estimator factory");
   std::vector<Estimator> est;
-  est.push_back({opt.config.completion, make(opt.config)});
+  auto main_est = make(opt.config);  // may fall back (see RunConfig::completion)
+  const std::string main_name = main_est ? main_est->name() : opt.config.completion;
+  est.push_back({main_name, std::move(main_est)});
   for (const auto& name : opt.also_completion) {
     bool dup = false;
     for (const auto& e : est) dup = dup || e.name == name;
     if (dup) continue;
     RunConfig c = opt.config;
     c.completion = name;
+    c.completion_requested = true;
     est.push_back({name, make(c)});
   }
   for (const auto& e : est)

@@ -157,6 +157,7 @@ RunConfig parse_run_config(const std::string& text, const std::string& origin) {
     if (!c.is_string() || (c != "ellipse" && c != "unet"))
       throw InputError(origin, "\"completion\" must be \"ellipse\" or \"unet\"");
     cfg.completion = c.get<std::string>();
+    cfg.completion_requested = true;
   }
   if (j.contains("unet_model")) {
     if (!j["unet_model"].is_string()) throw InputError(origin, "\"unet_model\" must be a path string");

@@ -13,7 +13,12 @@ namespace pushview {
 
 struct RunConfig {
   PipelineConfig pipeline;
-  std::string completion = "ellipse";                 // "ellipse" | "unet"
+  // The U-Net is the default: on benchmarks/scenes it completes the hidden
+  // part far better than the ellipse (README, "Results"). When its weights
+  // cannot be found and the config did not ask for it by name, the CLI falls
+  // back to the ellipse with a warning.
+  std::string completion = "unet";                    // "ellipse" | "unet"
+  bool completion_requested = false;                  // true when the config file named it
   std::string unet_model = "models/unet.pt";  // the shipped model (models/README.md), relative to the working directory
 };
 

@@ -101,6 +101,7 @@ TEST_CASE("bench runs every scene, records failures and writes the outputs", "[b
   opt.out_dir = (root / "out").string();
   opt.jobs = 2;
   opt.progress = false;
+  opt.config.completion = "ellipse";  // the main estimator, named explicitly (the default is unet)
   opt.also_completion = {"other"};
   EstimatorFactory make = [](const RunConfig& c) { return std::make_shared<VisibleOnly>(c.completion); };
   int sim_calls = 0;
