@@ -269,7 +269,7 @@ std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat&
 FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Size& small_size, int kScale,
                            const Candidate& cand, const FruitSegmentationConfig& cfg) {
   const Candidate* best = &cand;
-  const cv::Size hsv_s_size = small_size;
+  (void)small_size;
   // Full resolution inside the candidate's box (plus a margin): the band's
   // pixels connected to the candidate.
   const cv::Rect img(0, 0, hsv.cols, hsv.rows);
@@ -282,13 +282,17 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv:
   if (cfg.open_kernel_px > 1)
     cv::morphologyEx(local, local, cv::MORPH_OPEN,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px)));
-  cv::Mat seed;
-  cv::resize(best->small_mask, seed, cv::Size(hsv_s_size.width * kScale, hsv_s_size.height * kScale), 0, 0, cv::INTER_NEAREST);
-  cv::copyMakeBorder(seed, seed, 0, hsv.rows - seed.rows, 0, hsv.cols - seed.cols, cv::BORDER_CONSTANT, 0);
+  // The candidate's pixels (search resolution) looked up inside the box only.
+  cv::Mat seed_box(box.size(), CV_8UC1);
+  for (int r = 0; r < box.height; ++r) {
+    const int sr = std::min((box.y + r) / kScale, best->small_mask.rows - 1);
+    const uchar* in = best->small_mask.ptr<uchar>(sr);
+    uchar* o = seed_box.ptr<uchar>(r);
+    for (int c = 0; c < box.width; ++c) o[c] = in[std::min((box.x + c) / kScale, best->small_mask.cols - 1)];
+  }
   cv::Mat labels;
   const int n = cv::connectedComponents(local, labels, 8, CV_32S);
   std::vector<uchar> keep(static_cast<size_t>(n), 0);
-  const cv::Mat seed_box = seed(box);
   for (int r = 0; r < labels.rows; ++r) {
     const int* lr = labels.ptr<int>(r);
     const uchar* sr = seed_box.ptr<uchar>(r);
