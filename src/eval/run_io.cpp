@@ -14,6 +14,7 @@
 #include "eval/atomic_write.hpp"
 #include "eval/camera_json.hpp"
 #include "eval/input_error.hpp"
+#include "eval/scene_io.hpp"
 #include "pipeline/view_frustum.hpp"
 
 namespace pushview {
@@ -102,21 +103,6 @@ Frame load_raw_frame(const std::string& rgb_path, const std::string& depth_path,
   return f;
 }
 
-namespace {
-
-// True when `rel` (a path from scene.json) resolves inside `dir`.
-bool stays_inside(const fs::path& dir, const std::string& rel) {
-  if (rel.empty() || fs::path(rel).is_absolute()) return false;
-  const fs::path base = fs::weakly_canonical(dir);
-  const fs::path full = fs::weakly_canonical(dir / rel);
-  auto b = base.begin(), f = full.begin();
-  for (; b != base.end(); ++b, ++f)
-    if (f == full.end() || *b != *f) return false;
-  return f != full.end();
-}
-
-}  // namespace
-
 Frame load_scene_frame(const std::string& scene_dir) {
   const fs::path dir(scene_dir);
   const std::string json_path = (dir / "scene.json").string();
@@ -128,8 +114,11 @@ Frame load_scene_frame(const std::string& scene_dir) {
     if (!obj.contains(key)) return fallback;
     if (!obj[key].is_string()) throw InputError(json_path, std::string("\"") + key + "\" must be a file name");
     const std::string rel = obj[key].get<std::string>();
-    if (!stays_inside(dir, rel))
-      throw InputError(json_path, std::string("\"") + key + "\" path \"" + rel + "\" points outside the scene directory");
+    try {
+      resolve_in_scene(scene_dir, rel, json_path);
+    } catch (const InputError& e) {
+      throw InputError(json_path, std::string("\"") + key + "\": " + e.problem());
+    }
     return rel;
   };
   const std::string rgb = name_of(j, "rgb", "rgb.png"), depth = name_of(j, "depth", "depth.png");

@@ -57,5 +57,5 @@ check camera_missing scene.json '"cy"'
 check camera_fx scene.json "focal length"
 check depth_zero depth.png "all zero"
 check invalid_json scene.json "not valid JSON"
-check outside_path scene.json "outside the scene directory"
+check outside_path scene.json "resolves outside the scene directory"
 exit $fail

@@ -127,13 +127,13 @@ TEST_CASE("bad scene inputs give an error naming the file", "[run_io]") {
     make_scene(s, {{"camera", camera_json()}, {"rgb", "../rgb.png"}});
     cv::imwrite((t.path / "rgb.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(1, 2, 3)));
     const std::string e = error_of([&] { load_scene_frame(s.string()); });
-    CHECK_THAT(e, Catch::Contains("scene.json") && Catch::Contains("outside the scene directory"));
+    CHECK_THAT(e, Catch::Contains("scene.json") && Catch::Contains("resolves outside the scene directory"));
   }
   SECTION("a mask path outside the scene directory") {
     make_scene(s, {{"camera", camera_json()},
                    {"fruits", json::array({{{"id", 1}, {"mask_full", "/etc/passwd"}}})}});
     const std::string e = error_of([&] { load_scene_frame(s.string()); });
-    CHECK_THAT(e, Catch::Contains("mask_full") && Catch::Contains("outside the scene directory"));
+    CHECK_THAT(e, Catch::Contains("mask_full") && Catch::Contains("resolves outside the scene directory"));
   }
 }
 
