@@ -53,11 +53,11 @@ template <class F> void visit(Hough3DConfig& c, F&& f) {
   f("merge_dist_m", c.merge_dist_m); f("offset_to_axis", c.offset_to_axis);
 }
 template <class F> void visit(LineDecisionConfig& c, F&& f) {
-  f("frustum_margin", c.frustum_margin); f("d_v_m", c.d_v_m);
+  f("frustum_margin", c.frustum_margin); f("d_v_m", c.d_v_m); f("distance_weight", c.distance_weight);
 }
 template <class F> void visit(PushConfig& c, F&& f) {
   f("tool_angle_rad", c.tool_angle_rad); f("robot_base_m", c.robot_base_m);
-  f("min_distance_m", c.min_distance_m);
+  f("min_distance_m", c.min_distance_m); f("away_from_fruit", c.away_from_fruit);
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse); f("view_gradient", c.view_gradient);

@@ -28,7 +28,8 @@ int decide_push_line(std::vector<Segment3D>& lines, const ViewFrustum& V, const 
     const SegmentFrustumRelation rel = relate_segment(V, s.p0_m, s.p1_m);
     s.near_view = rel.distance_m < cfg.d_v_m && rel.closest_m.z() < z_c;
     if (!s.near_view) continue;
-    const double gap = perpendicularity_gap(s, o_f, K);
+    const double gap = perpendicularity_gap(s, o_f, K) / (M_PI / 2) +
+                       cfg.distance_weight * rel.distance_m / std::max(cfg.d_v_m, 1e-9);
     if (gap < best_gap) best_gap = gap, best = static_cast<int>(i);
   }
   return best;

@@ -187,7 +187,9 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     r.status = Status::NoBranch;
   } else {
     const double d_push = push_distance(blob->mask, z_vis, f.K);
-    r.push = plan_push(r.lines[static_cast<size_t>(best)], best, fruit.frustum, o_f, d_push, f.K, cfg.push);
+    const Segment3D& line = r.lines[static_cast<size_t>(best)];
+    const Eigen::Vector2d dir = push_image_direction(line, fruit.center_px, o_f, f.K, cfg.push);
+    r.push = plan_push(line, best, fruit.frustum, dir, d_push, f.K, cfg.push);
     r.status = Status::Ok;
   }
   clock.lap("line_decision_push");

@@ -39,6 +39,17 @@ Eigen::Vector3d tool_axis(const Eigen::Vector3d& point_m, const PushConfig& cfg)
   return Eigen::Vector3d(std::sin(a) * lean.x(), std::sin(a) * lean.y(), std::cos(a)).normalized();
 }
 
+Eigen::Vector2d push_image_direction(const Segment3D& line, const Eigen::Vector2d& c, const Eigen::Vector2d& o_f,
+                                     const Intrinsics& K, const PushConfig& cfg) {
+  if (!cfg.away_from_fruit) return o_f;
+  const Eigen::Vector2d a = project_px(K, line.p0_m), b = project_px(K, line.p1_m);
+  const Eigen::Vector2d ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  const Eigen::Vector2d v = a + t * ab - c;
+  if (v.norm() < 1e-9 || o_f.dot(v) > 0) return o_f;
+  return v.normalized();
+}
+
 PushAction plan_push(const Segment3D& line, int line_index, const ViewFrustum& V, const Eigen::Vector2d& o_f,
                      double d_push_m, const Intrinsics& K, const PushConfig& cfg) {
   PushAction p;

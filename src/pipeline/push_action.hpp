@@ -30,4 +30,10 @@ Eigen::Vector3d tool_axis(const Eigen::Vector3d& point_m, const PushConfig& cfg)
 PushAction plan_push(const Segment3D& line, int line_index, const ViewFrustum& V, const Eigen::Vector2d& o_f,
                      double d_push_m, const Intrinsics& K, const PushConfig& cfg);
 
+// The image direction to push along: O_f, or with cfg.away_from_fruit and an
+// O_f that points across the line's image, the unit image vector from the
+// fruit centre to the nearest point of the line's image.
+Eigen::Vector2d push_image_direction(const Segment3D& line, const Eigen::Vector2d& fruit_center_px,
+                                     const Eigen::Vector2d& o_f, const Intrinsics& K, const PushConfig& cfg);
+
 }  // namespace pushview

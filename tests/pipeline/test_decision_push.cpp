@@ -94,3 +94,28 @@ TEST_CASE("points inside the frustum are at distance 0; distance grows outside",
   CHECK(d2 > d1);
   CHECK(d1 == Approx(0.05 - 0.02).epsilon(0.05));
 }
+
+TEST_CASE("departures, reachable by config: crossing lines beat near misses; pushes go away from the fruit",
+          "[decision][push]") {
+  Intrinsics K;
+  const ViewFrustum V = frustum_ahead();
+  const Eigen::Vector2d o_f(0, 1);
+  // 0: horizontal, 4 cm below the cone at z = 0.5 (a near miss, within d_V);
+  // 1: crossing the cone, 20 degrees off horizontal.
+  std::vector<Segment3D> lines;
+  lines.push_back({{-0.1, 0.075, 0.5}, {0.1, 0.075, 0.5}, false});
+  lines.push_back({{-0.1, 0.01 - 0.0364, 0.5}, {0.1, 0.01 + 0.0364, 0.5}, false});
+  LineDecisionConfig paper;
+  paper.distance_weight = 0.0;
+  CHECK(decide_push_line(lines, V, o_f, K, paper) == 0);               // Algorithm 2 as printed
+  CHECK(decide_push_line(lines, V, o_f, K, LineDecisionConfig{}) == 1);  // the default
+  // O_f pointing up while the line lies below the fruit centre: the default
+  // pushes down (away from the fruit), the paper's rule along O_f.
+  const Segment3D below{{-0.1, 0.03, 0.5}, {0.1, 0.03, 0.5}, true};
+  const Eigen::Vector2d centre = project_px(K, V.center_m);
+  PushConfig cfg;
+  CHECK(push_image_direction(below, centre, {0, -1}, K, cfg).y() > 0.99);
+  CHECK(push_image_direction(below, centre, {0.6, 0.8}, K, cfg).isApprox(Eigen::Vector2d(0.6, 0.8)));
+  cfg.away_from_fruit = false;
+  CHECK(push_image_direction(below, centre, {0, -1}, K, cfg).y() < -0.99);
+}
