@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "eval/process_tuning.hpp"
 #include "eval/run_io.hpp"
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
@@ -112,6 +113,7 @@ const char* kStages[] = {"hsv", "fruit_segmentation", "completion_ellipse", "vie
 
 int main(int argc, char** argv) {
   cv::setNumThreads(1);
+  keep_large_buffers_in_heap();  // as the pushview CLI does (eval/process_tuning.hpp)
   std::string scenes;
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
