@@ -11,6 +11,7 @@ PACKAGES=(
   catch2 libbenchmark-dev
   libtorch-dev
   chromium fonts-dejavu-core
+  python3                      # the CLI end-to-end tests write their PNG fixtures with it
 )
 
 missing=()
