@@ -42,8 +42,6 @@ json read_json_file(const std::string& path) {
   }
 }
 
-json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-json vec(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 
 // Rounds to a fixed number of decimals so result files stay readable.
 double r6(double x) { return std::round(x * 1e6) / 1e6; }
@@ -86,21 +84,25 @@ void check_frame(const Frame& frame, const std::string& rgb_origin, const std::s
   if (cv::countNonZero(frame.depth_m > 0) == 0) throw InputError(depth_origin, "depth is all zero (no readings)");
 }
 
+// rgb (8-bit, 3 channels; an alpha channel is dropped) and 16-bit depth in
+// camera.depth_scale_m units, converted to metres and checked together.
+static Frame read_frame_images(const std::string& rgb_path, const std::string& depth_path, const Intrinsics& K) {
+  Frame f;
+  f.K = K;
+  f.bgr = read_image(rgb_path);
+  if (f.bgr.depth() == CV_8U && f.bgr.channels() == 4) cv::cvtColor(f.bgr, f.bgr, cv::COLOR_BGRA2BGR);
+  if (f.bgr.type() != CV_8UC3) throw InputError(rgb_path, "RGB image must be 8-bit with 3 channels");
+  const cv::Mat raw = read_image(depth_path);
+  if (raw.type() != CV_16UC1) throw InputError(depth_path, "depth must be a 16-bit, 1-channel PNG");
+  raw.convertTo(f.depth_m, CV_32F, K.depth_scale_m);
+  check_frame(f, rgb_path, depth_path);
+  return f;
+}
+
 Frame load_raw_frame(const std::string& rgb_path, const std::string& depth_path, const std::string& camera_path) {
   json cam = read_json_file(camera_path);
   if (cam.is_object() && cam.contains("camera")) cam = cam["camera"];
-  Frame f;
-  f.K = camera_from_json(cam, camera_path);
-  f.bgr = read_image(rgb_path);
-  if (f.bgr.depth() != CV_8U || f.bgr.channels() != 3) {
-    if (f.bgr.depth() == CV_8U && f.bgr.channels() == 4) cv::cvtColor(f.bgr, f.bgr, cv::COLOR_BGRA2BGR);
-    else throw InputError(rgb_path, "RGB image must be 8-bit with 3 channels");
-  }
-  cv::Mat raw = read_image(depth_path);
-  if (raw.type() != CV_16UC1) throw InputError(depth_path, "depth must be a 16-bit, 1-channel PNG");
-  raw.convertTo(f.depth_m, CV_32F, f.K.depth_scale_m);
-  check_frame(f, rgb_path, depth_path);
-  return f;
+  return read_frame_images(rgb_path, depth_path, camera_from_json(cam, camera_path));
 }
 
 Frame load_scene_frame(const std::string& scene_dir) {
@@ -128,17 +130,8 @@ Frame load_scene_frame(const std::string& scene_dir) {
         if (fr.is_object())
           for (const char* key : {"mask_full", "mask_visible"})
             if (fr.contains(key)) name_of(fr, key, "");
-  Frame f;
-  f.K = camera_from_json(j["camera"], json_path);
-  const std::string rgb_path = (dir / rgb).string(), depth_path = (dir / depth).string();
-  f.bgr = read_image(rgb_path);
-  if (f.bgr.depth() == CV_8U && f.bgr.channels() == 4) cv::cvtColor(f.bgr, f.bgr, cv::COLOR_BGRA2BGR);
-  if (f.bgr.type() != CV_8UC3) throw InputError(rgb_path, "RGB image must be 8-bit with 3 channels");
-  const cv::Mat raw = read_image(depth_path);
-  if (raw.type() != CV_16UC1) throw InputError(depth_path, "depth must be a 16-bit, 1-channel PNG");
-  raw.convertTo(f.depth_m, CV_32F, f.K.depth_scale_m);
-  check_frame(f, rgb_path, depth_path);
-  return f;
+  const Intrinsics K = camera_from_json(j["camera"], json_path);
+  return read_frame_images((dir / rgb).string(), (dir / depth).string(), K);
 }
 
 std::string result_to_json(const PipelineResult& r, const std::string& scene_id) {

@@ -120,7 +120,6 @@ struct Piece {
   int label;
   cv::Rect bbox;
   double area;
-  cv::Point2d centroid;
   double depth;
 };
 
@@ -180,7 +179,7 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
     if (zs.size() < 0.2 * area) continue;  // colour without depth: not a reachable fruit
     const double z_piece = median_of(zs);
     if (std::max(bb.width, bb.height) > 1.6 * prof.diameter_m * f_small / z_piece) continue;  // larger than a fruit
-    pieces.push_back({l, bb, double(area), {centroids.at<double>(l, 0), centroids.at<double>(l, 1)}, z_piece});
+    pieces.push_back({l, bb, double(area), z_piece});
   }
   std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.area > b.area; });
   const cv::Point2d centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
@@ -219,10 +218,63 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
   return found;
 }
 
-}  // namespace
+// Full resolution inside the candidate's box (plus a margin): the band's
+// pixels connected to the candidate.
+FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, int kScale, const Candidate& cand,
+                           const FruitSegmentationConfig& cfg) {
+  const cv::Rect img(0, 0, hsv.cols, hsv.rows);
+  const cv::Rect sb = cand.small_bbox;
+  const int margin = 2 * kScale;
+  const cv::Rect box = cv::Rect(sb.x * kScale - margin, sb.y * kScale - margin, sb.width * kScale + 2 * margin,
+                                sb.height * kScale + 2 * margin) & img;
+  cv::Mat local = band_mask(hsv(box), cand.band);
+  local &= (depth_m(box) > cfg.min_depth_m) & (depth_m(box) < cfg.max_depth_m);
+  if (cfg.open_kernel_px > 1)
+    cv::morphologyEx(local, local, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px)));
+  // The candidate's pixels (search resolution) looked up inside the box only.
+  cv::Mat seed_box(box.size(), CV_8UC1);
+  for (int r = 0; r < box.height; ++r) {
+    const int sr = std::min((box.y + r) / kScale, cand.small_mask.rows - 1);
+    const uchar* in = cand.small_mask.ptr<uchar>(sr);
+    uchar* o = seed_box.ptr<uchar>(r);
+    for (int c = 0; c < box.width; ++c) o[c] = in[std::min((box.x + c) / kScale, cand.small_mask.cols - 1)];
+  }
+  cv::Mat labels;
+  const int n = cv::connectedComponents(local, labels, 8, CV_32S);
+  std::vector<uchar> keep(static_cast<size_t>(n), 0);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* lr = labels.ptr<int>(r);
+    const uchar* sr = seed_box.ptr<uchar>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (lr[c] > 0 && sr[c]) keep[static_cast<size_t>(lr[c])] = 1;
+  }
+  FruitBlob blob;
+  blob.type = cand.type;
+  blob.band = cand.band;
+  blob.mask = cv::Mat::zeros(hsv.size(), CV_8UC1);
+  cv::Mat mbox = blob.mask(box);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* lr = labels.ptr<int>(r);
+    uchar* o = mbox.ptr<uchar>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (lr[c] > 0 && keep[static_cast<size_t>(lr[c])]) o[c] = 255;
+  }
+  fill_small_holes(mbox, 0.03);
+  blob.area_px = cv::countNonZero(mbox);
+  if (blob.area_px < cfg.min_blob_area_px) return blob;
+  blob.bbox = cv::boundingRect(mbox) + box.tl();
+  std::vector<float> zs;
+  for (int r = blob.bbox.y; r < blob.bbox.y + blob.bbox.height; ++r)
+    for (int c = blob.bbox.x; c < blob.bbox.x + blob.bbox.width; ++c) {
+      const float z = depth_m.at<float>(r, c);
+      if (blob.mask.at<uchar>(r, c) && z > cfg.min_depth_m && z < cfg.max_depth_m) zs.push_back(z);
+    }
+  blob.depth_median_m = median_of(zs);
+  return blob;
+}
 
-FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Size& small_size, int kScale,
-                           const Candidate& best, const FruitSegmentationConfig& cfg);
+}  // namespace
 
 std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
                                                 const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
@@ -250,7 +302,7 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
     bool dup = false;
     for (const auto& r : taken) dup |= (r & c.small_bbox).area() > 0.5 * std::min(r.area(), c.small_bbox.area());
     if (dup) continue;
-    FruitBlob b = refine_candidate(hsv, depth_m, hsv_s.size(), kScale, c, cfg);
+    FruitBlob b = refine_candidate(hsv, depth_m, kScale, c, cfg);
     if (b.area_px < cfg.min_blob_area_px) continue;
     b.score = c.score;
     taken.push_back(c.small_bbox);
@@ -266,62 +318,5 @@ std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat&
   return std::move(c.front());
 }
 
-FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Size& small_size, int kScale,
-                           const Candidate& cand, const FruitSegmentationConfig& cfg) {
-  const Candidate* best = &cand;
-  (void)small_size;
-  // Full resolution inside the candidate's box (plus a margin): the band's
-  // pixels connected to the candidate.
-  const cv::Rect img(0, 0, hsv.cols, hsv.rows);
-  const cv::Rect sb = best->small_bbox;
-  const int margin = 2 * kScale;
-  const cv::Rect box = cv::Rect(sb.x * kScale - margin, sb.y * kScale - margin, sb.width * kScale + 2 * margin,
-                                sb.height * kScale + 2 * margin) & img;
-  cv::Mat local = band_mask(hsv(box), best->band);
-  local &= (depth_m(box) > cfg.min_depth_m) & (depth_m(box) < cfg.max_depth_m);
-  if (cfg.open_kernel_px > 1)
-    cv::morphologyEx(local, local, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px)));
-  // The candidate's pixels (search resolution) looked up inside the box only.
-  cv::Mat seed_box(box.size(), CV_8UC1);
-  for (int r = 0; r < box.height; ++r) {
-    const int sr = std::min((box.y + r) / kScale, best->small_mask.rows - 1);
-    const uchar* in = best->small_mask.ptr<uchar>(sr);
-    uchar* o = seed_box.ptr<uchar>(r);
-    for (int c = 0; c < box.width; ++c) o[c] = in[std::min((box.x + c) / kScale, best->small_mask.cols - 1)];
-  }
-  cv::Mat labels;
-  const int n = cv::connectedComponents(local, labels, 8, CV_32S);
-  std::vector<uchar> keep(static_cast<size_t>(n), 0);
-  for (int r = 0; r < labels.rows; ++r) {
-    const int* lr = labels.ptr<int>(r);
-    const uchar* sr = seed_box.ptr<uchar>(r);
-    for (int c = 0; c < labels.cols; ++c)
-      if (lr[c] > 0 && sr[c]) keep[static_cast<size_t>(lr[c])] = 1;
-  }
-  FruitBlob blob;
-  blob.type = best->type;
-  blob.band = best->band;
-  blob.mask = cv::Mat::zeros(hsv.size(), CV_8UC1);
-  cv::Mat mbox = blob.mask(box);
-  for (int r = 0; r < labels.rows; ++r) {
-    const int* lr = labels.ptr<int>(r);
-    uchar* o = mbox.ptr<uchar>(r);
-    for (int c = 0; c < labels.cols; ++c)
-      if (lr[c] > 0 && keep[static_cast<size_t>(lr[c])]) o[c] = 255;
-  }
-  fill_small_holes(mbox, 0.03);
-  blob.area_px = cv::countNonZero(mbox);
-  if (blob.area_px < cfg.min_blob_area_px) return blob;
-  blob.bbox = cv::boundingRect(mbox) + box.tl();
-  std::vector<float> zs;
-  for (int r = blob.bbox.y; r < blob.bbox.y + blob.bbox.height; ++r)
-    for (int c = blob.bbox.x; c < blob.bbox.x + blob.bbox.width; ++c) {
-      const float z = depth_m.at<float>(r, c);
-      if (blob.mask.at<uchar>(r, c) && z > cfg.min_depth_m && z < cfg.max_depth_m) zs.push_back(z);
-    }
-  blob.depth_median_m = median_of(zs);
-  return blob;
-}
 
 }  // namespace pushview
