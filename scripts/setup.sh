@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
-  libopencv-dev libeigen3-dev libpng-dev   # libpng: src/dataset decodes PNGs with its own handlers
+  libopencv-dev libeigen3-dev libpng-dev libjpeg-dev   # src/dataset decodes PNG and JPEG with its own handlers
   libvtk9-dev libosmesa6-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev libtbb-dev
   catch2 libbenchmark-dev

@@ -423,7 +423,7 @@ BenchRun run_bench(const BenchOptions& opt, const EstimatorFactory& make_estimat
 
   BenchFiles files;
   files.out_dir = opt.out_dir;
-  files.scenes = run.scenes;
+  files.scenes = &run.scenes;
   files.image_dirs.assign(run.scenes.size(), opt.out_dir);
   files.summary = run.summary;
   files.meta = meta;

@@ -23,7 +23,7 @@ inline constexpr const char* kImageNoteFile = "report_note.txt";
 
 struct BenchFiles {
   std::string out_dir;
-  std::vector<SceneScore> scenes;       // sorted by id
+  const std::vector<SceneScore>* scenes = nullptr;  // sorted by id; not owned (one copy in a large bench)
   std::vector<std::string> image_dirs;  // per scene: the bench directory holding <id>/report_*.jpg
   Summary summary;                      // summarize(scenes)
   BenchMeta meta;

@@ -133,7 +133,7 @@ BenchRun merge_shards(const MergeOptions& opt) {
   run.summary = summarize(run.scenes);
   const Shard& first = shards.front();
   files.out_dir = opt.out_dir;
-  files.scenes = run.scenes;
+  files.scenes = &run.scenes;
   files.summary = run.summary;
   files.meta.scenes_dir = first.head.value("scenes_dir", "");
   files.meta.jobs = first.head.value("jobs", 0);

@@ -1,5 +1,6 @@
 // metrics.json, metrics.csv and the summary file of a bench run
-// (bench_output.hpp), built as JSON values and dumped once.
+// (bench_output.hpp), built as JSON values; metrics.json's per-scene list
+// is dumped scene by scene.
 #include "bench/bench_output.hpp"
 
 #include <cmath>
@@ -117,11 +118,27 @@ json bench_metrics_head(const std::vector<SceneScore>& scenes, const Summary& su
 
 std::string bench_metrics_json(const std::vector<SceneScore>& scenes, const Summary& summary, const TimeSplit& times,
                                const BenchMeta& meta) {
-  json j = bench_metrics_head(scenes, summary, times, meta);
-  json per = json::array();
-  for (const auto& s : scenes) per.push_back(json(scene_to_json(s)));
-  j["per_scene"] = std::move(per);
-  return j.dump(2) + "\n";
+  // The same bytes as dumping one JSON value with per_scene inside, but
+  // each scene is built and dumped alone: a JSON tree of thousands of
+  // scenes would grow the bench's peak memory with the dataset.
+  std::string head = bench_metrics_head(scenes, summary, times, meta).dump(2);
+  head.pop_back();  // the closing brace
+  while (!head.empty() && head.back() == '\n') head.pop_back();
+  std::string out = std::move(head);
+  out += ",\n  \"per_scene\": ";
+  if (scenes.empty()) return out + "[]\n}\n";
+  out += "[\n";
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    // JSON strings hold no raw newline, so indenting after each one is safe.
+    const std::string one = json(scene_to_json(scenes[i])).dump(2);
+    out += "    ";
+    for (char c : one) {
+      out += c;
+      if (c == '\n') out += "    ";
+    }
+    out += i + 1 < scenes.size() ? ",\n" : "\n";
+  }
+  return out + "  ]\n}\n";
 }
 
 std::string bench_summary_file(const Summary& summary, const std::string& scenes_dir, const std::string& completion,

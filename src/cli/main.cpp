@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pushview: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "pushview: error: %s\n", e.what());
+    std::fprintf(stderr, "pushview: error: %s\n", pushview::one_line(e.what()).c_str());
     return 1;
   }
   return 0;

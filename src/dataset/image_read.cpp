@@ -3,7 +3,8 @@
 // handlers, which print "libpng error: ..." / "libpng warning: ..." lines on
 // stderr before the caller's own error. Here the error handler stores the
 // message and longjmps back; warnings (ancillary-chunk CRCs, unknown chunks)
-// are dropped, since the image then decodes or an error follows.
+// are dropped, since the image then decodes or an error follows. JPEG goes
+// through libjpeg the same way (jpeg_decode.hpp).
 #include "dataset/image_read.hpp"
 
 #include <csetjmp>
@@ -12,11 +13,11 @@
 #include <vector>
 
 #include <png.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/input_error.hpp"
 #include "dataset/input_file.hpp"
+#include "dataset/jpeg_decode.hpp"
 
 namespace pushview {
 namespace {
@@ -164,12 +165,11 @@ cv::Mat decode_image(const std::string& bytes, const std::string& origin, std::s
   const ImageHeader h = read_image_header(bytes, origin, max_pixels);
   if (is_jpeg(bytes)) {
     cv::Mat img;
-    try {
-      img = cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data())), cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      img.release();
-    }
-    if (img.empty()) throw InputError(origin, "cannot be decoded as a JPEG image (corrupt?)");
+    std::string error;
+    if (!jpeg_decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), img, error))
+      throw InputError(origin, "cannot be decoded as a JPEG image (" + error + "); re-export the image");
+    if (img.cols != h.width || img.rows != h.height)
+      throw InputError(origin, "corrupt JPEG: decoded size differs from the header");
     return img;
   }
   PngRead st;

@@ -165,19 +165,19 @@ std::vector<std::pair<size_t, std::string>> failure_list(const std::vector<Scene
   return out;
 }
 
-std::string report_html(const ReportInput& in) {
+std::string report_html(const ReportInput& in, const std::vector<SceneScore>& scenes) {
   std::ostringstream o;
   auto has_card = [&](size_t i) { return i >= in.images.size() || in.images[i].card; };
   auto scene_link = [&](size_t i) {
-    const std::string id = escape(in.scenes[i].id);
+    const std::string id = escape(scenes[i].id);
     return has_card(i) ? "<a href=\"#s-" + id + "\">" + id + "</a>" : id;
   };
   int failed = 0;
-  for (const auto& s : in.scenes) failed += s.error.empty() ? 0 : 1;
-  const Summary sum = summarize(in.scenes);
+  for (const auto& s : scenes) failed += s.error.empty() ? 0 : 1;
+  const Summary sum = summarize(scenes);
   o << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << escape(in.title) << "</title>"
     << html::style_block() << "</head><body>";
-  o << "<h1>" << escape(in.title) << "</h1><div class=\"muted\">" << in.scenes.size() << " scenes from <code>"
+  o << "<h1>" << escape(in.title) << "</h1><div class=\"muted\">" << scenes.size() << " scenes from <code>"
     << escape(in.scenes_dir) << "</code>";
   if (in.meta.contains("versions")) {
     const auto& v = in.meta["versions"];
@@ -198,9 +198,9 @@ std::string report_html(const ReportInput& in) {
        "outcome: scenes with a push model). Click a table header to sort.</p>";
 
   o << "<h2 id=\"tables\">Scores by group</h2><div class=\"tables\">";
-  summary_table(o, "fruit", "fruit", group_summaries(in.scenes, GroupBy::Fruit));
-  summary_table(o, "lighting", "lighting", group_summaries(in.scenes, GroupBy::Lighting));
-  summary_table(o, "visible fraction", "visible fraction", group_summaries(in.scenes, GroupBy::VisibleBin));
+  summary_table(o, "fruit", "fruit", group_summaries(scenes, GroupBy::Fruit));
+  summary_table(o, "lighting", "lighting", group_summaries(scenes, GroupBy::Lighting));
+  summary_table(o, "visible fraction", "visible fraction", group_summaries(scenes, GroupBy::VisibleBin));
   o << "</div>";
 
   o << "<h2 id=\"plots\">Plots</h2><div class=\"plots\">" << img(in.plots.iou_vs_visible, "image/png", "IoU vs visible")
@@ -208,9 +208,9 @@ std::string report_html(const ReportInput& in) {
     << img(in.plots.stage_times, "image/png", "time per stage") << "</div>";
   if (!in.plots.note.empty()) o << "<p class=\"bad\">" << escape(in.plots.note) << "</p>";
 
-  estimators_section(o, in.scenes, in.plots);
+  estimators_section(o, scenes, in.plots);
 
-  const auto fails = failure_list(in.scenes);
+  const auto fails = failure_list(scenes);
   o << "<h2 id=\"failures\">Failures (" << fails.size() << ")</h2>";
   if (fails.empty())
     o << "<p class=\"good\">No failed or poorly scored scene.</p>";
@@ -222,7 +222,7 @@ std::string report_html(const ReportInput& in) {
     const size_t shown = 15;
     for (size_t n = 0; n < fails.size(); ++n) {
       const auto& [i, why] = fails[n];
-      const SceneScore& s = in.scenes[i];
+      const SceneScore& s = scenes[i];
       if (n == shown)
         o << "</tbody></table><details><summary>" << fails.size() - shown
           << " more</summary><table class=\"sortable\"><thead><tr><th>scene</th><th>status</th><th>completion "
@@ -235,14 +235,14 @@ std::string report_html(const ReportInput& in) {
     o << "</tbody></table>" << (fails.size() > shown ? "</details>" : "");
   }
 
-  const bool collapse = in.scenes.size() > kReportOpenTableRows;
-  o << "<h2 id=\"scenes\">All scenes (" << in.scenes.size() << ")</h2>"
+  const bool collapse = scenes.size() > kReportOpenTableRows;
+  o << "<h2 id=\"scenes\">All scenes (" << scenes.size() << ")</h2>"
     << (collapse ? "<details><summary>show the table</summary>" : "")
     << "<table class=\"sortable\"><thead><tr><th>scene</th><th>fruit</th>"
        "<th>lighting</th><th>visible</th><th>status</th><th>completion IoU</th><th>hidden IoU</th><th>branches "
        "recalled</th><th>lines matched</th><th>push plausible</th><th>push outcome</th><th>ms</th></tr></thead><tbody>";
-  for (size_t i = 0; i < in.scenes.size(); ++i) {
-    const SceneScore& s = in.scenes[i];
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    const SceneScore& s = scenes[i];
     std::optional<double> pl;
     if (s.plausibility.applies) pl = s.plausibility.plausible ? 1.0 : 0.0;
     auto so = [&](double v) { return s.scored ? std::optional<double>(v) : std::nullopt; };
@@ -270,8 +270,8 @@ std::string report_html(const ReportInput& in) {
        "<span>3D view: detected lines yellow, within d<sub>V</sub> blue, chosen green, push red, ground-truth "
        "branch axes grey</span></div>";
   if (!in.cards_note.empty()) o << "<p class=\"muted\">" << escape(in.cards_note) << "</p>";
-  for (size_t i = 0; i < in.scenes.size(); ++i) {
-    const SceneScore& s = in.scenes[i];
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    const SceneScore& s = scenes[i];
     const SceneImages* im = i < in.images.size() ? &in.images[i] : nullptr;
     if (im && !im->card) continue;
     o << "<div class=\"scene" << (s.error.empty() ? "" : " fail") << "\" id=\"s-" << escape(s.id) << "\">";

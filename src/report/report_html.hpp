@@ -30,8 +30,7 @@ struct ReportPlots {  // PNG bytes, "" when not rendered
 struct ReportInput {
   std::string title = "PushView benchmark";
   std::string scenes_dir;
-  std::vector<SceneScore> scenes;
-  std::vector<SceneImages> images;  // parallel to scenes (may be shorter)
+  std::vector<SceneImages> images;  // parallel to the scenes (may be shorter)
   std::string cards_note;           // how the scenes with a card were chosen, "" when all have one
   std::vector<std::pair<std::string, double>> mean_timings_ms;
   std::vector<std::pair<std::string, double>> time_split_s;  // bench parts, seconds
@@ -47,6 +46,7 @@ std::vector<std::pair<size_t, std::string>> failure_list(const std::vector<Scene
 // Tables with more rows than this are collapsed (<details>) in the report.
 constexpr size_t kReportOpenTableRows = 100;
 
-std::string report_html(const ReportInput& in);
+// `scenes` are passed apart from `in` so that a large bench keeps one copy.
+std::string report_html(const ReportInput& in, const std::vector<SceneScore>& scenes);
 
 }  // namespace pushview

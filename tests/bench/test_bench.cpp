@@ -72,7 +72,11 @@ TEST_CASE("bench runs every scene, records failures and writes the outputs", "[b
   }
   CHECK(sim_calls == 0);  // no scene has a push_model
 
-  const auto j = nlohmann::json::parse(slurp(root / "out" / "metrics.json"));
+  const std::string metrics_text = slurp(root / "out" / "metrics.json");
+  const auto j = nlohmann::ordered_json::parse(metrics_text);
+  // per_scene is written scene by scene; the file is still what one dump
+  // of the whole value gives.
+  CHECK(j.dump(2) + "\n" == metrics_text);
   const auto& sum = j.at("summary");
   CHECK(sum.size() == 9);
   for (const char* k : {"completion_iou", "hidden_iou", "line_recall", "line_precision", "push_plausibility",

@@ -133,6 +133,9 @@ expect config_1e400 config_1e400.json "number overflow" -- run --scene "$T/rgba"
 for name in leaf_parent fruit_parent; do
   expect "$name" scene.json "parent out of range" -- push-sim --scene "$T/$name" --point 0,0,1 --direction 0,1,0 --distance 0.05
 done
+# A newline in a file name is escaped: the error stays one line.
+expect newline_name 'no\nsuch.png' "not found" -- run --rgb "$T/no
+such.png" --depth "$T/base/depth.png" --camera "$T/cam.json"
 # A too-small cap set by the user is honoured (the base frame is 64 x 48).
 PUSHVIEW_MAX_IMAGE_PIXELS=1000 expect env_cap scene.json "limit of 1000 pixels" -- run --scene "$T/rgba"
 # Converted, not refused: RGBA and 16-bit colour.

@@ -191,6 +191,49 @@ TEST_CASE("decoding matches OpenCV's IMREAD_UNCHANGED for every PNG type the for
   }
 }
 
+TEST_CASE("JPEG: decoded like OpenCV, corrupt data is one error or silently decoded, never a stderr line") {
+  cv::Mat rgb(40, 56, CV_8UC3), grey(40, 56, CV_8UC1);
+  cv::randu(rgb, 0, 255);
+  cv::randu(grey, 0, 255);
+  for (const cv::Mat* m : {&rgb, &grey}) {
+    std::vector<uchar> buf;
+    cv::imencode(".jpg", *m, buf);
+    const std::string bytes(buf.begin(), buf.end());
+    const cv::Mat ours = pushview::decode_image(bytes, "x.jpg", 1 << 20);
+    const cv::Mat theirs = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+    REQUIRE(ours.type() == theirs.type());
+    CHECK(cv::norm(ours, theirs, cv::NORM_INF) <= 1);  // libjpeg's IDCT may round differently
+
+    // Extra bytes before a marker make libjpeg warn "Corrupt JPEG data:
+    // N extraneous bytes"; a cut file makes it fail or pad. Neither prints.
+    std::string junk = bytes;
+    const size_t eoi = junk.rfind("\xFF\xD9");
+    REQUIRE(eoi != std::string::npos);
+    junk.insert(eoi, "\x01\x02\x03");
+    cv::Size decoded;
+    std::string printed = stderr_of([&] { decoded = pushview::decode_image(junk, "j.jpg", 1 << 20).size(); });
+    CHECK(decoded == m->size());
+    CHECK(printed.empty());
+    for (const size_t cut : {bytes.size() / 2, size_t(200)}) {
+      printed = stderr_of([&] {
+        try {
+          pushview::decode_image(bytes.substr(0, cut), "t.jpg", 1 << 20);
+        } catch (const pushview::InputError& e) {
+          CHECK(e.file() == "t.jpg");
+        }
+      });
+      CHECK(printed.empty());
+    }
+  }
+}
+
+TEST_CASE("error messages are one line: control characters in a file name are escaped") {
+  CHECK(pushview::one_line("a\nb\tc\rd\x01" "e") == "a\\nb\\tc\\rd\\x01e");
+  const pushview::InputError e("/tmp/bad\nname.png", "is missing");
+  CHECK(std::string(e.what()) == "/tmp/bad\\nname.png: is missing");
+  CHECK(e.file() == "/tmp/bad\nname.png");  // the real name stays available
+}
+
 TEST_CASE("colour images: RGBA and 16-bit are converted, grey is refused with what to export") {
   const cv::Mat rgba(4, 4, CV_8UC4, cv::Scalar(10, 20, 30, 128));
   const cv::Mat from_rgba = pushview::colour_to_bgr8(rgba, "c.png");
