@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -25,6 +26,7 @@
 #include <vtkTubeFilter.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "render/actors.hpp"
 #include "render/offscreen.hpp"
 
 namespace pushview::render {
@@ -36,71 +38,6 @@ using Eigen::Vector3d;
 
 const double kYellow[3] = {1.0, 0.85, 0.0}, kBlue[3] = {0.15, 0.45, 1.0}, kGreen[3] = {0.0, 0.9, 0.1},
              kRed[3] = {1.0, 0.0, 0.0}, kGrey[3] = {0.88, 0.88, 0.88}, kFrustum[3] = {0.3, 0.9, 1.0};
-
-Ptr<vtkActor> actor_of(vtkAlgorithmOutput* port, const double rgb[3], double opacity = 1.0) {
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputConnection(port);
-  mapper->ScalarVisibilityOff();
-  auto actor = Ptr<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
-  actor->GetProperty()->SetOpacity(opacity);
-  return actor;
-}
-
-Ptr<vtkActor> tube(const Vector3d& a, const Vector3d& b, double radius, const double rgb[3]) {
-  auto line = Ptr<vtkLineSource>::New();
-  line->SetPoint1(a.data());
-  line->SetPoint2(b.data());
-  auto tubes = Ptr<vtkTubeFilter>::New();
-  tubes->SetInputConnection(line->GetOutputPort());
-  tubes->SetRadius(radius);
-  tubes->SetNumberOfSides(12);
-  tubes->CappingOn();
-  return actor_of(tubes->GetOutputPort(), rgb);
-}
-
-// Back-projected depth, coloured from the BGR image (unlit: its own colours).
-// Subsampled (every stride-th row and column) to at most `max_points`: more
-// points than output pixels cost render time and add nothing.
-Ptr<vtkActor> cloud_actor(const Frame& f, double max_points, Vector3d* centroid) {
-  const int n_valid = cv::countNonZero(f.depth_m > 0);
-  const int stride = std::max(1, int(std::ceil(std::sqrt(double(n_valid) / std::max(1000.0, max_points)))));
-  auto points = Ptr<vtkPoints>::New();
-  auto colours = Ptr<vtkUnsignedCharArray>::New();
-  colours->SetNumberOfComponents(3);
-  colours->SetName("rgb");
-  Vector3d sum = Vector3d::Zero();
-  for (int v = 0; v < f.depth_m.rows; v += stride) {
-    const float* z = f.depth_m.ptr<float>(v);
-    const cv::Vec3b* c = f.bgr.ptr<cv::Vec3b>(v);
-    for (int u = 0; u < f.depth_m.cols; u += stride) {
-      if (!(z[u] > 0) || !std::isfinite(z[u])) continue;
-      const Vector3d p = backproject(f.K, u, v, z[u]);
-      points->InsertNextPoint(p.data());
-      const unsigned char rgb[3] = {c[u][2], c[u][1], c[u][0]};
-      colours->InsertNextTypedTuple(rgb);
-      sum += p;
-    }
-  }
-  const vtkIdType n = points->GetNumberOfPoints();
-  *centroid = n ? Vector3d(sum / double(n)) : Vector3d(0, 0, 1);
-  auto verts = Ptr<vtkCellArray>::New();
-  verts->InsertNextCell(n);
-  for (vtkIdType i = 0; i < n; ++i) verts->InsertCellPoint(i);
-  auto poly = Ptr<vtkPolyData>::New();
-  poly->SetPoints(points);
-  poly->SetVerts(verts);
-  poly->GetPointData()->SetScalars(colours);
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputData(poly);
-  mapper->SetColorModeToDirectScalars();
-  auto actor = Ptr<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetPointSize(2);
-  actor->GetProperty()->LightingOff();
-  return actor;
-}
 
 // The elliptical cone of result.hpp ViewFrustum: apex at the origin, base
 // ellipse (a along x_axis, b along y_axis) around center_m.
@@ -178,13 +115,13 @@ void add_push(vtkRenderer* ren, const PushAction& push) {
   sphere->SetRadius(0.009);
   sphere->SetThetaResolution(24);
   sphere->SetPhiResolution(16);
-  ren->AddActor(actor_of(sphere->GetOutputPort(), kRed));
+  ren->AddActor(solid_actor(sphere->GetOutputPort(), kRed));
   const double len = push.distance_m;
   if (!(len > 0) || push.direction.norm() < 1e-9) return;
   const Vector3d d = push.direction.normalized();
   const double head = std::min(0.4 * len, 0.025);
   const Vector3d tip = push.point_m + len * d, base = tip - head * d;
-  ren->AddActor(tube(push.point_m, base, 0.003, kRed));
+  ren->AddActor(tube_actor(push.point_m, base, 0.003, kRed));
   auto cone = Ptr<vtkConeSource>::New();
   const Vector3d mid = 0.5 * (tip + base);
   cone->SetCenter(mid.data());
@@ -192,7 +129,7 @@ void add_push(vtkRenderer* ren, const PushAction& push) {
   cone->SetHeight(head);
   cone->SetRadius(0.008);
   cone->SetResolution(24);
-  ren->AddActor(actor_of(cone->GetOutputPort(), kRed));
+  ren->AddActor(solid_actor(cone->GetOutputPort(), kRed));
 }
 
 }  // namespace
@@ -216,14 +153,14 @@ cv::Mat render_scene_view(const Frame& frame, const PipelineResult& result,
   win->window()->AddRenderer(over);
 
   Vector3d centroid;
-  ren->AddActor(cloud_actor(frame, double(width) * height, &centroid));
+  ren->AddActor(cloud_actor(frame, double(width) * height, std::numeric_limits<double>::infinity(), &centroid));
   ren->AddActor(camera_glyph(frame.K));
-  for (const auto& b : gt_branches) over->AddActor(tube(b.p0_m, b.p1_m, 0.0015, kGrey));
+  for (const auto& b : gt_branches) over->AddActor(tube_actor(b.p0_m, b.p1_m, 0.0015, kGrey));
   const int chosen = result.push ? result.push->line_index : -1;
   for (size_t i = 0; i < result.lines.size(); ++i) {
     const auto& l = result.lines[i];
     const double* c = int(i) == chosen ? kGreen : l.near_view ? kBlue : kYellow;
-    over->AddActor(tube(l.p0_m, l.p1_m, int(i) == chosen ? 0.0045 : 0.0035, c));
+    over->AddActor(tube_actor(l.p0_m, l.p1_m, int(i) == chosen ? 0.0045 : 0.0035, c));
   }
   if (result.push) add_push(over, *result.push);
   const bool has_fruit = result.fruit && result.fruit->center_m.z() > 0;

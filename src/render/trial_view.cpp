@@ -6,19 +6,13 @@
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
-#include <vtkCellArray.h>
-#include <vtkLineSource.h>
-#include <vtkPointData.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
-#include <vtkTubeFilter.h>
-#include <vtkUnsignedCharArray.h>
 
+#include "render/actors.hpp"
 #include "render/offscreen.hpp"
 
 namespace pushview::render {
@@ -26,56 +20,10 @@ namespace {
 
 template <class T>
 using Ptr = vtkSmartPointer<T>;
-using Eigen::Vector3d;
 
-Ptr<vtkActor> tube(const Vector3d& a, const Vector3d& b, double radius, const double rgb[3], int sides = 12) {
-  auto line = Ptr<vtkLineSource>::New();
-  line->SetPoint1(a.data());
-  line->SetPoint2(b.data());
-  auto tubes = Ptr<vtkTubeFilter>::New();
-  tubes->SetInputConnection(line->GetOutputPort());
-  tubes->SetRadius(radius);
-  tubes->SetNumberOfSides(sides);
-  tubes->CappingOn();
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputConnection(tubes->GetOutputPort());
-  mapper->ScalarVisibilityOff();
-  auto actor = Ptr<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
-  return actor;
-}
-
-Ptr<vtkActor> cloud(const Frame& f) {
-  auto points = Ptr<vtkPoints>::New();
-  auto colours = Ptr<vtkUnsignedCharArray>::New();
-  colours->SetNumberOfComponents(3);
-  for (int v = 0; v < f.depth_m.rows; v += 3)
-    for (int u = 0; u < f.depth_m.cols; u += 3) {
-      const float z = f.depth_m.at<float>(v, u);
-      if (!(z > 0) || !std::isfinite(z) || z > 3.0f) continue;
-      const Vector3d p = backproject(f.K, u, v, z);
-      points->InsertNextPoint(p.data());
-      const cv::Vec3b c = f.bgr.at<cv::Vec3b>(v, u);
-      const unsigned char rgb[3] = {c[2], c[1], c[0]};
-      colours->InsertNextTypedTuple(rgb);
-    }
-  auto verts = Ptr<vtkCellArray>::New();
-  verts->InsertNextCell(points->GetNumberOfPoints());
-  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) verts->InsertCellPoint(i);
-  auto poly = Ptr<vtkPolyData>::New();
-  poly->SetPoints(points);
-  poly->SetVerts(verts);
-  poly->GetPointData()->SetScalars(colours);
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputData(poly);
-  mapper->SetColorModeToDirectScalars();
-  auto actor = Ptr<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetPointSize(2);
-  actor->GetProperty()->LightingOff();
-  return actor;
-}
+// The arm's view shows the near scene only: the far background would set
+// the camera's clipping range and shrink the arm.
+constexpr double kCloudMaxDepthM = 3.0;
 
 }  // namespace
 
@@ -90,17 +38,17 @@ cv::Mat render_trial_view(const TrialViewInput& in, int width, int height) {
   win->window()->SetNumberOfLayers(2);
   win->window()->AddRenderer(ren);
   win->window()->AddRenderer(over);
-  if (!in.frame.bgr.empty() && in.frame.bgr.size() == in.frame.depth_m.size()) ren->AddActor(cloud(in.frame));
+  if (!in.frame.bgr.empty() && in.frame.bgr.size() == in.frame.depth_m.size()) ren->AddActor(cloud_actor(in.frame, in.frame.depth_m.total() / 9.0, kCloudMaxDepthM));
   for (size_t i = 1; i < in.arm_points_cam.size(); ++i) {
     const bool rod = i + 1 == in.arm_points_cam.size();
     if ((in.arm_points_cam[i] - in.arm_points_cam[i - 1]).norm() < 1e-6) continue;
-    ren->AddActor(tube(in.arm_points_cam[i - 1], in.arm_points_cam[i], rod ? 0.006 : 0.055, rod ? kSteel : kOrange, 24));
+    ren->AddActor(tube_actor(in.arm_points_cam[i - 1], in.arm_points_cam[i], rod ? 0.006 : 0.055, rod ? kSteel : kOrange, 24));
   }
-  for (const auto& [a, b] : in.branches_before) over->AddActor(tube(a, b, 0.002, kBefore));
-  for (const auto& [a, b] : in.branches_after) over->AddActor(tube(a, b, 0.0025, kAfter));
+  for (const auto& [a, b] : in.branches_before) over->AddActor(tube_actor(a, b, 0.002, kBefore));
+  for (const auto& [a, b] : in.branches_after) over->AddActor(tube_actor(a, b, 0.0025, kAfter));
   for (size_t i = 1; i < in.tool_path_cam.size(); ++i)
     if ((in.tool_path_cam[i] - in.tool_path_cam[i - 1]).norm() > 1e-6)
-      over->AddActor(tube(in.tool_path_cam[i - 1], in.tool_path_cam[i], 0.002, kPath, 6));
+      over->AddActor(tube_actor(in.tool_path_cam[i - 1], in.tool_path_cam[i], 0.002, kPath, 6));
   vtkCamera* cam = ren->GetActiveCamera();
   cam->SetPosition(0, 0, 0);
   cam->SetFocalPoint(in.look_at_cam.data());
