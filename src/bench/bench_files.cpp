@@ -88,15 +88,17 @@ std::string write_bench_files(const BenchFiles& f, const std::function<TimeSplit
     rep.time_split_s = split(t);  // provisional, for the report
     rep.meta = bench_metrics_head(scenes, f.summary, rep.time_split_s, f.meta);
     report_path = (fs::path(f.out_dir) / "report.html").string();
-    write_file_atomic(report_path, report_html(rep, scenes));
+    write_stream_atomic(report_path, [&](std::ostream& out) { write_report_html(out, rep, scenes); });
     t.report_html = seconds_since(t0);
   }
   auto t0 = Clock::now();
   split(t);
   write_file_atomic((fs::path(f.out_dir) / "metrics.csv").string(), bench_metrics_csv(scenes));
   t.metrics_files = seconds_since(t0);
-  write_file_atomic((fs::path(f.out_dir) / "metrics.json").string(),
-                    bench_metrics_json(scenes, f.summary, split(t), f.meta));
+  const TimeSplit final_split = split(t);
+  write_stream_atomic((fs::path(f.out_dir) / "metrics.json").string(), [&](std::ostream& out) {
+    write_bench_metrics_json(out, scenes, f.summary, final_split, f.meta);
+  });
   return report_path;
 }
 

@@ -116,29 +116,33 @@ json bench_metrics_head(const std::vector<SceneScore>& scenes, const Summary& su
   return j;
 }
 
-std::string bench_metrics_json(const std::vector<SceneScore>& scenes, const Summary& summary, const TimeSplit& times,
-                               const BenchMeta& meta) {
+void write_bench_metrics_json(std::ostream& out, const std::vector<SceneScore>& scenes, const Summary& summary,
+                              const TimeSplit& times, const BenchMeta& meta) {
   // The same bytes as dumping one JSON value with per_scene inside, but
-  // each scene is built and dumped alone: a JSON tree of thousands of
-  // scenes would grow the bench's peak memory with the dataset.
+  // each scene is built, dumped and written alone: a JSON tree (or text) of
+  // thousands of scenes would grow the bench's peak memory with the dataset.
   std::string head = bench_metrics_head(scenes, summary, times, meta).dump(2);
   head.pop_back();  // the closing brace
   while (!head.empty() && head.back() == '\n') head.pop_back();
-  std::string out = std::move(head);
-  out += ",\n  \"per_scene\": ";
-  if (scenes.empty()) return out + "[]\n}\n";
-  out += "[\n";
+  out << head << ",\n  \"per_scene\": ";
+  if (scenes.empty()) {
+    out << "[]\n}\n";
+    return;
+  }
+  out << "[\n";
+  std::string indented;
   for (size_t i = 0; i < scenes.size(); ++i) {
     // JSON strings hold no raw newline, so indenting after each one is safe.
     const std::string one = json(scene_to_json(scenes[i])).dump(2);
-    out += "    ";
+    indented.assign("    ");
     for (char c : one) {
-      out += c;
-      if (c == '\n') out += "    ";
+      indented += c;
+      if (c == '\n') indented += "    ";
     }
-    out += i + 1 < scenes.size() ? ",\n" : "\n";
+    indented += i + 1 < scenes.size() ? ",\n" : "\n";
+    out << indented;
   }
-  return out + "  ]\n}\n";
+  out << "  ]\n}\n";
 }
 
 std::string bench_summary_file(const Summary& summary, const std::string& scenes_dir, const std::string& completion,

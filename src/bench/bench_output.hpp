@@ -6,6 +6,7 @@
 #pragma once
 
 #include <optional>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,11 +37,12 @@ struct BenchMeta {
   std::optional<ShardInfo> shard;   // set for one shard of a sharded bench
 };
 
-// metrics.json without `per_scene` (the report's header), and whole.
+// metrics.json without `per_scene` (the report's header), and whole
+// (written as it is made).
 nlohmann::ordered_json bench_metrics_head(const std::vector<SceneScore>& scenes, const Summary& summary,
                                           const TimeSplit& times, const BenchMeta& meta);
-std::string bench_metrics_json(const std::vector<SceneScore>& scenes, const Summary& summary, const TimeSplit& times,
-                               const BenchMeta& meta);
+void write_bench_metrics_json(std::ostream& out, const std::vector<SceneScore>& scenes, const Summary& summary,
+                              const TimeSplit& times, const BenchMeta& meta);
 std::string bench_metrics_csv(const std::vector<SceneScore>& scenes);
 
 // The summary file of `bench --summary-out` (e.g. reports/baseline.json).

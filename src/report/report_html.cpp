@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <sstream>
 
 #include "report/html_util.hpp"
 
@@ -27,7 +26,7 @@ std::string td(const std::optional<double>& v, int decimals = 3) {
   return "<td data-v=\"" + (v ? num(v, 6) : std::string("-1e9")) + "\">" + num(v, decimals) + "</td>";
 }
 
-void summary_table(std::ostringstream& o, const std::string& title, const std::string& col,
+void summary_table(std::ostream& o, const std::string& title, const std::string& col,
                    const std::vector<std::pair<std::string, Summary>>& groups) {
   o << "<div><h3>By " << escape(title) << "</h3><table class=\"sortable\"><thead><tr><th>" << escape(col)
     << "</th><th>scenes</th><th>completion IoU</th><th>hidden IoU</th><th>line recall</th><th>line precision</th>"
@@ -39,7 +38,7 @@ void summary_table(std::ostringstream& o, const std::string& title, const std::s
   o << "</tbody></table></div>";
 }
 
-void headline(std::ostringstream& o, const Summary& s, int failed) {
+void headline(std::ostream& o, const Summary& s, int failed) {
   auto kpi = [&](const char* label, const std::optional<double>& v) {
     o << "<div class=\"kpi\"><b>" << num(v) << "</b><span>" << label << "</span></div>";
   };
@@ -57,7 +56,7 @@ void headline(std::ostringstream& o, const Summary& s, int failed) {
     << "</b><span>scenes failed</span></div></div>";
 }
 
-void estimators_section(std::ostringstream& o, const std::vector<SceneScore>& scenes, const ReportPlots& plots) {
+void estimators_section(std::ostream& o, const std::vector<SceneScore>& scenes, const ReportPlots& plots) {
   const auto names = estimator_names(scenes);
   if (names.size() < 2) return;
   o << "<h2 id=\"estimators\">Completion estimators side by side</h2>"
@@ -90,7 +89,7 @@ void estimators_section(std::ostringstream& o, const std::vector<SceneScore>& sc
     o << "<div class=\"plots\">" << img(plots.estimators_by_bin, "image/png", "estimators by bin") << "</div>";
 }
 
-void timing_section(std::ostringstream& o, const ReportInput& in) {
+void timing_section(std::ostream& o, const ReportInput& in) {
   o << "<h2 id=\"time\">Time</h2><div class=\"tables\"><div><h3>Pipeline, mean per scene</h3>"
        "<table class=\"sortable\"><thead><tr><th>stage</th><th>ms</th></tr></thead><tbody>";
   for (const auto& [k, v] : in.mean_timings_ms) o << "<tr><td>" << escape(k) << "</td>" << td(v, 2) << "</tr>";
@@ -165,8 +164,7 @@ std::vector<std::pair<size_t, std::string>> failure_list(const std::vector<Scene
   return out;
 }
 
-std::string report_html(const ReportInput& in, const std::vector<SceneScore>& scenes) {
-  std::ostringstream o;
+void write_report_html(std::ostream& o, const ReportInput& in, const std::vector<SceneScore>& scenes) {
   auto has_card = [&](size_t i) { return i >= in.images.size() || in.images[i].card; };
   auto scene_link = [&](size_t i) {
     const std::string id = escape(scenes[i].id);
@@ -295,7 +293,6 @@ std::string report_html(const ReportInput& in, const std::vector<SceneScore>& sc
     o << "</div></div>";
   }
   o << html::sort_script() << "</body></html>\n";
-  return o.str();
 }
 
 }  // namespace pushview

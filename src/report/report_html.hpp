@@ -5,6 +5,7 @@
 // first, with reasons) and one card per scene (2D overlay + 3D view).
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,7 +47,8 @@ std::vector<std::pair<size_t, std::string>> failure_list(const std::vector<Scene
 // Tables with more rows than this are collapsed (<details>) in the report.
 constexpr size_t kReportOpenTableRows = 100;
 
-// `scenes` are passed apart from `in` so that a large bench keeps one copy.
-std::string report_html(const ReportInput& in, const std::vector<SceneScore>& scenes);
+// Writes the report to `out` as it is made; `scenes` are passed apart from
+// `in`, so that a large bench keeps one copy of them and none of the text.
+void write_report_html(std::ostream& out, const ReportInput& in, const std::vector<SceneScore>& scenes);
 
 }  // namespace pushview
