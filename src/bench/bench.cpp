@@ -23,6 +23,7 @@
 #include "bench/orphaned_temp_files.hpp"
 #include "bench/progress.hpp"
 #include "core/input_error.hpp"
+#include "core/process_tuning.hpp"
 #include "dataset/atomic_write.hpp"
 #include "dataset/run_io.hpp"
 #include "dataset/scene_io.hpp"
@@ -38,6 +39,10 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Scenes between two returns of free heap pages (process_tuning.hpp): often
+// enough that the holes never add up, rarely enough to cost nothing.
+constexpr size_t kTrimEveryScenes = 8;
+
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct Estimator {
@@ -316,6 +321,7 @@ void run_scenes(std::vector<Work>& work, const BenchOptions& opt, const std::vec
   bool all_done = false;
   std::exception_ptr worker_error;
   Progress progress("bench", int(work.size()), opt.progress);
+  size_t finished = 0;
 
   const auto t_par = Clock::now();
   std::thread worker([&] {
@@ -351,6 +357,7 @@ void run_scenes(std::vector<Work>& work, const BenchOptions& opt, const std::vec
       ready.pop_front();
     }
     finish_scene(work[i], opt, push_sim, times);
+    if (++finished % kTrimEveryScenes == 0) release_free_heap_pages();
     {
       std::lock_guard<std::mutex> lock(mu);
       --in_flight;

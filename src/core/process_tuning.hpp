@@ -11,4 +11,11 @@ namespace pushview {
 // start-up; library users who run the pipeline in a loop may want the same.
 void keep_large_buffers_in_heap();
 
+// The other side of keeping them: after a long run of frames the heap holds
+// free holes between the few blocks that stay (a bench keeps each scene's
+// scores), and its resident size creeps up with the number of frames. This
+// returns the free pages of every arena to the system (glibc malloc_trim);
+// a bench calls it between scenes so that its memory stays flat.
+void release_free_heap_pages();
+
 }  // namespace pushview
