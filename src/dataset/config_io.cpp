@@ -26,7 +26,10 @@ template <class F> void visit(FruitShapeConfig& c, F&& f) {
   f("reject_non_spheres", c.reject_non_spheres); f("min_support_disc", c.min_support_disc);
   f("min_points", c.min_points); f("sphere_radius_lo", c.sphere_radius_lo);
   f("sphere_radius_hi", c.sphere_radius_hi); f("max_rms_radii", c.max_rms_radii);
-  f("min_solidity", c.min_solidity);
+  f("min_solidity", c.min_solidity); f("sphere_seeds", c.sphere_seeds);
+  f("seed_ring_radii", c.seed_ring_radii); f("seed_min_ring_share", c.seed_min_ring_share);
+  f("seed_min_surface_share", c.seed_min_surface_share);
+  f("seed_bulge_lo", c.seed_bulge_lo); f("seed_bulge_hi", c.seed_bulge_hi); f("seed_disc_radii", c.seed_disc_radii);
 }
 template <class F> void visit(FruitSplitConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_cluster_vs_diameter", c.max_cluster_vs_diameter);
@@ -49,6 +52,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("min_fill_ratio", c.min_fill_ratio);
   f("max_candidates", c.max_candidates); f("open_kernel_px", c.open_kernel_px);
   f("merge_depth_m", c.merge_depth_m); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
+  f("request_window_diameters", c.request_window_diameters);
   f("split", c.split); f("shape", c.shape);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {

@@ -61,8 +61,8 @@ inline FruitProfile default_orange_profile() {
 // in the depth (fruit_shape.hpp).
 inline FruitProfile default_green_profile(double diameter_m, double min_d, double max_d) {
   FruitProfile p;
-  p.hue_lo = 22, p.hue_hi = 45, p.max_hue_half_width = 10, p.hue_slack = 1;
-  p.sat_min = 60, p.val_min = 40, p.diameter_m = diameter_m;
+  p.hue_lo = 22, p.hue_hi = 60, p.max_hue_half_width = 10, p.hue_slack = 1;
+  p.sat_min = 60, p.val_min = 20, p.diameter_m = diameter_m;
   p.min_diameter_m = min_d, p.max_diameter_m = max_d;
   return p;
 }
@@ -80,6 +80,23 @@ struct FruitShapeConfig {
   double sphere_radius_hi = 1.8;   // and at most this times the largest
   double max_rms_radii = 0.15;     // RMS distance to the sphere, in fitted radii
   double min_solidity = 0.85;      // green candidates: area / convex hull area
+  // Green and yellow candidates are found as spheres in the depth, not as
+  // hue blobs (leaves share the hue and touch the fruit): a pixel of the
+  // colour window is a fruit's front when, on a ring of seed_ring_radii R
+  // around it (R the expected radius at its depth), at least
+  // seed_min_ring_share of the ring lies on the same surface (colour window,
+  // depth within [-0.15 R, +0.9 R] of it), so does seed_min_surface_share of
+  // the ring points not hidden by something nearer, and that surface recedes by
+  // seed_bulge_lo..seed_bulge_hi R on average (a sphere: 0.2 R at 0.6 R).
+  // The fruit is then the colour window's pixels within seed_disc_radii R of
+  // the seed and less than a radius behind it. false: the hue blobs as the
+  // ripe colours.
+  bool sphere_seeds = true;
+  double seed_ring_radii = 0.6;
+  double seed_min_ring_share = 0.4;
+  double seed_min_surface_share = 0.75;
+  double seed_bulge_lo = 0.08, seed_bulge_hi = 0.5;
+  double seed_disc_radii = 1.15;
 };
 
 // Touching fruit split into one candidate each (fruit_split.hpp). Sizes are
@@ -134,6 +151,12 @@ struct FruitSegmentationConfig {
   int open_kernel_px = 3;           // morphological opening before blob extraction
   double merge_depth_m = 0.04;      // blobs of one fruit cut by an occluder: depth within this
   double min_depth_m = 0.1, max_depth_m = 3.0;  // valid fruit depth range
+  // A requested target (target_px) is searched in a window of this many of
+  // the largest plausible fruit diameters at the request's depth, so that
+  // the hue histograms are those of the fruit there and not of the whole
+  // frame (leaves, sky, other fruit). 0: the whole frame, as the automatic
+  // search (the printed rule: one histogram per image).
+  double request_window_diameters = 3.0;
   FruitSplitConfig split;
   FruitShapeConfig shape;
 };

@@ -170,7 +170,32 @@ struct Candidate {
   const FruitProfile* profile = nullptr;
   double depth_m = 0;    // median depth of its pieces
   bool green = false;    // a green/yellow window shared with leaves: shape evidence required
+  // Found as a sphere in the depth (FruitShapeConfig::sphere_seeds): the
+  // fruit is the window's pixels within this disc (full-image pixels) and
+  // depth range.
+  bool disc = false;
+  cv::Point2d disc_centre_px;
+  double disc_radius_px = 0, z_lo_m = 0, z_hi_m = 0;
 };
+
+// The pixels of `mask` inside a disc and a depth range (CV_8UC1 0/255);
+// `origin` is the image position of mask(0, 0).
+cv::Mat disc_part(const cv::Mat& mask, const cv::Mat& depth_m, const cv::Point2d& centre, double radius,
+                  double z_lo, double z_hi, const cv::Point& origin) {
+  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8UC1);
+  const double r2 = radius * radius;
+  for (int r = 0; r < mask.rows; ++r) {
+    const uchar* m = mask.ptr<uchar>(r);
+    const float* z = depth_m.ptr<float>(r);
+    uchar* o = out.ptr<uchar>(r);
+    const double dy = r + origin.y - centre.y;
+    for (int c = 0; c < mask.cols; ++c) {
+      const double dx = c + origin.x - centre.x;
+      if (m[c] && z[c] >= z_lo && z[c] <= z_hi && dx * dx + dy * dy <= r2) o[c] = 255;
+    }
+  }
+  return out;
+}
 
 // The smallest blob that can be a fruit at depth z: the floor or a share of
 // the expected disc, whichever is larger.
@@ -185,9 +210,43 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
                                         double fx, int scale, FruitType t, const FruitProfile& prof, bool green,
                                         const FruitSegmentationConfig& cfg) {
   std::vector<Candidate> found;
-  auto band = derive_hue_band(hsv, prof, cfg);
+  std::optional<HueBand> band;
+  if (green && cfg.shape.sphere_seeds) {
+    // The whole window: the histogram's peak there is the leaves', and the
+    // depth, not the hue, tells the fruit.
+    band = HueBand{prof.hue_lo, prof.hue_hi, prof.sat_min, prof.val_min};
+  } else {
+    band = derive_hue_band(hsv, prof, cfg);
+  }
   if (!band) return found;
   cv::Mat mask = band_mask(hsv, *band);
+  const double a2s = double(scale) * scale;
+  const cv::Point2d img_centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
+  const double sigma_s = cfg.centrality_sigma_diagonal * 2.0 * cv::norm(img_centre);
+  if (green && cfg.shape.sphere_seeds) {
+    // Leaves share the hue and touch the fruit: the fruit is where the
+    // window's pixels form a sphere's front in the depth.
+    const double f_s = fx / scale;
+    for (const SphereSeed& seed : depth_sphere_seeds(mask & valid, depth_m, f_s, prof.diameter_m, cfg.shape)) {
+      const double r_m = 0.5 * prof.diameter_m;
+      Candidate cand{t, *band, cv::Mat(), cv::Rect(), 0, false, &prof, seed.z_m, green, false, {}, 0, 0, 0};
+      cand.disc = true;
+      cand.disc_centre_px = cv::Point2d((seed.px.x + 0.5) * scale, (seed.px.y + 0.5) * scale);
+      cand.disc_radius_px = cfg.shape.seed_disc_radii * seed.radius_px * scale;
+      cand.z_lo_m = seed.z_m - 0.3 * r_m;
+      cand.z_hi_m = seed.z_m + 1.0 * r_m;
+      cand.small_mask = disc_part(mask, depth_m, cv::Point2d(seed.px), cfg.shape.seed_disc_radii * seed.radius_px,
+                                  cand.z_lo_m, cand.z_hi_m, cv::Point(0, 0));
+      const double area = cv::countNonZero(cand.small_mask);
+      if (area * a2s < min_blob_area(prof, fx, seed.z_m, cfg)) continue;
+      cand.small_bbox = cv::boundingRect(cand.small_mask);
+      const cv::Point2d cc(cand.small_bbox.x + 0.5 * cand.small_bbox.width, cand.small_bbox.y + 0.5 * cand.small_bbox.height);
+      const double rr = cv::norm(cc - img_centre);
+      cand.score = area * a2s * std::exp(-0.5 * rr * rr / (sigma_s * sigma_s));
+      found.push_back(std::move(cand));
+    }
+    return found;
+  }
   // Leaves share a green fruit's hue: cut the mask where the depth steps,
   // so that a fruit in front of leaves is a blob of its own.
   if (green) mask.setTo(0, depth_edge_mask(mask, depth_m, cfg.split.depth_edge_radii * 0.5 * prof.diameter_m));
@@ -246,7 +305,7 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
     const cv::Point2d c(bb.x + 0.5 * bb.width, bb.y + 0.5 * bb.height);
     const double r = cv::norm(c - centre);
     const double score = area * a2 * std::exp(-0.5 * r * r / (sigma * sigma));
-    Candidate cand{t, *band, cv::Mat::zeros(mask.size(), CV_8UC1), bb, score, pieces[i].cluster, &prof, pieces[i].depth, green};
+    Candidate cand{t, *band, cv::Mat::zeros(mask.size(), CV_8UC1), bb, score, pieces[i].cluster, &prof, pieces[i].depth, green, false, {}, 0, 0, 0};
     for (int row = bb.y; row < bb.y + bb.height; ++row) {
       const int* lr = labels.ptr<int>(row);
       uchar* o = cand.small_mask.ptr<uchar>(row);
@@ -296,7 +355,9 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
     in_range |= (depth_m(box) <= 0) & near_fruit;
   }
   local &= in_range;
-  if (cand.green)
+  if (cand.disc)
+    local = disc_part(local, depth_m(box), cand.disc_centre_px, cand.disc_radius_px, cand.z_lo_m, cand.z_hi_m, box.tl());
+  else if (cand.green)
     local.setTo(0, depth_edge_mask(local, depth_m(box), cfg.split.depth_edge_radii * 0.5 * cand.profile->diameter_m));
   if (cfg.open_kernel_px > 1)
     cv::morphologyEx(local, local, cv::MORPH_OPEN,
@@ -446,6 +507,55 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
   std::stable_sort(out.begin(), out.end(), [](const FruitBlob& a, const FruitBlob& b) { return a.score > b.score; });
   if (static_cast<int>(out.size()) > max_candidates) out.resize(static_cast<size_t>(max_candidates));
   return out;
+}
+
+namespace {
+
+// The depth around a pixel: the median valid reading in a square that grows
+// from about 2 cm at 1 m until it holds readings (nullopt: none in the image).
+std::optional<double> depth_near(const cv::Mat& depth_m, const Intrinsics& K, const cv::Point& p,
+                                 const FruitSegmentationConfig& cfg) {
+  const cv::Rect img(0, 0, depth_m.cols, depth_m.rows);
+  for (int half = std::max(2, static_cast<int>(0.02 * K.fx)); half < 2 * std::max(depth_m.cols, depth_m.rows); half *= 2) {
+    const cv::Rect r = cv::Rect(p.x - half, p.y - half, 2 * half + 1, 2 * half + 1) & img;
+    std::vector<float> zs;
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      const float* d = depth_m.ptr<float>(y);
+      for (int x = r.x; x < r.x + r.width; ++x)
+        if (d[x] > cfg.min_depth_m && d[x] < cfg.max_depth_m) zs.push_back(d[x]);
+    }
+    if (zs.size() >= 5) return median_of(zs);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::vector<FruitBlob> segment_fruit_near(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                          const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
+                                          const cv::Point2d& px, int max_candidates) {
+  const cv::Point p(static_cast<int>(std::lround(px.x)), static_cast<int>(std::lround(px.y)));
+  const cv::Rect img(0, 0, hsv.cols, hsv.rows);
+  const std::optional<double> z = cfg.request_window_diameters > 0 && img.contains(p)
+                                      ? depth_near(depth_m, K, p, cfg) : std::nullopt;
+  if (!z) return segment_fruit_candidates(hsv, depth_m, K, cfg, type, max_candidates);
+  double d_max = 0;
+  for (FruitType t : {FruitType::Apple, FruitType::Lemon, FruitType::Orange})
+    if (!type || *type == t) d_max = std::max({d_max, profile_for(cfg, t).max_diameter_m, green_profile_for(cfg, t).max_diameter_m});
+  const int half = static_cast<int>(std::ceil(0.5 * cfg.request_window_diameters * d_max * K.fx / *z));
+  const cv::Rect win = cv::Rect(p.x - half, p.y - half, 2 * half + 1, 2 * half + 1) & img;
+  if (win.width < 8 || win.height < 8) return segment_fruit_candidates(hsv, depth_m, K, cfg, type, max_candidates);
+  Intrinsics Kw = K;
+  Kw.cx -= win.x, Kw.cy -= win.y, Kw.width = win.width, Kw.height = win.height;
+  std::vector<FruitBlob> local =
+      segment_fruit_candidates(hsv(win).clone(), depth_m(win).clone(), Kw, cfg, type, max_candidates);
+  for (FruitBlob& b : local) {
+    cv::Mat full = cv::Mat::zeros(hsv.size(), CV_8UC1);
+    b.mask.copyTo(full(win));
+    b.mask = full;
+    b.bbox += win.tl();
+  }
+  return local;
 }
 
 std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,

@@ -61,6 +61,15 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
                                                 const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
                                                 int max_candidates);
 
+// The fruits around a requested pixel `px` (image pixels): the same search
+// on a window of cfg.request_window_diameters times the largest plausible
+// diameter at the depth around `px` (histograms of that window only), the
+// masks in full-image coordinates. The whole image when the window is 0 or
+// the pixel has no depth reading near it.
+std::vector<FruitBlob> segment_fruit_near(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                          const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
+                                          const cv::Point2d& px, int max_candidates);
+
 // The best-ranked candidate only.
 std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
                                               const FruitSegmentationConfig& cfg,

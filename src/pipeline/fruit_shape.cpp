@@ -115,4 +115,55 @@ ShapeEvidence fruit_shape_evidence(const cv::Mat& mask, const cv::Mat& depth_m, 
   return ev;
 }
 
+std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& depth_m, double fx,
+                                           double diameter_m, const FruitShapeConfig& cfg) {
+  constexpr int kRing = 16;
+  double cs[kRing], sn[kRing];
+  for (int k = 0; k < kRing; ++k) cs[k] = std::cos(2 * CV_PI * k / kRing), sn[k] = std::sin(2 * CV_PI * k / kRing);
+  const double radius_m = 0.5 * diameter_m;
+  std::vector<SphereSeed> found;
+  for (int r = 0; r < mask.rows; ++r) {
+    const uchar* m = mask.ptr<uchar>(r);
+    const float* z = depth_m.ptr<float>(r);
+    for (int c = 0; c < mask.cols; ++c) {
+      if (!m[c] || z[c] <= 0) continue;
+      const double r_px = radius_m * fx / z[c];
+      if (r_px < 2) continue;
+      const double ring = cfg.seed_ring_radii * r_px;
+      // Ring points on something nearer (an occluder) or without a reading
+      // neither support nor refute the sphere; the others must be on it.
+      int on = 0, off = 0;
+      double dz_sum = 0;
+      for (int k = 0; k < kRing; ++k) {
+        const int x = static_cast<int>(std::lround(c + ring * cs[k])), y = static_cast<int>(std::lround(r + ring * sn[k]));
+        if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows) continue;
+        const float zq = depth_m.at<float>(y, x);
+        const double dz = zq - z[c];
+        if (zq <= 0 || dz < -0.15 * radius_m) continue;
+        if (!mask.at<uchar>(y, x) || dz > 0.9 * radius_m) {
+          ++off;
+          continue;
+        }
+        ++on, dz_sum += dz;
+      }
+      if (on < cfg.seed_min_ring_share * kRing || on < cfg.seed_min_surface_share * (on + off)) continue;
+      const double bulge = dz_sum / on / radius_m;
+      if (bulge < cfg.seed_bulge_lo || bulge > cfg.seed_bulge_hi) continue;
+      found.push_back({cv::Point(c, r), z[c], r_px, double(on) / kRing});
+    }
+  }
+  // The best seed per expected radius: the highest ring share, then the
+  // nearest (a sphere's front is its nearest point).
+  std::sort(found.begin(), found.end(), [](const SphereSeed& a, const SphereSeed& b) {
+    return a.score != b.score ? a.score > b.score : a.z_m < b.z_m;
+  });
+  std::vector<SphereSeed> kept;
+  for (const SphereSeed& s : found) {
+    bool near = false;
+    for (const SphereSeed& k : kept) near |= cv::norm(s.px - k.px) < std::max(s.radius_px, k.radius_px);
+    if (!near) kept.push_back(s);
+  }
+  return kept;
+}
+
 }  // namespace pushview

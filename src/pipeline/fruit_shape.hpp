@@ -7,6 +7,8 @@
 // "Fruit colours and shape evidence".
 #pragma once
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "core/camera.hpp"
@@ -41,5 +43,20 @@ struct ShapeEvidence {
 ShapeEvidence fruit_shape_evidence(const cv::Mat& mask, const cv::Mat& depth_m, const cv::Rect& bbox,
                                    const Intrinsics& K, double depth_median_m, const FruitProfile& profile,
                                    const FruitShapeConfig& cfg);
+
+// A fruit's front found in the depth (FruitShapeConfig, sphere_seeds): the
+// pixel, its depth and the expected radius there, in the pixels of `mask`.
+struct SphereSeed {
+  cv::Point px;
+  double z_m = 0;
+  double radius_px = 0;
+  double score = 0;  // share of the ring on the fruit's surface
+};
+
+// Fronts of fruit-sized spheres among the pixels of `mask` (CV_8UC1) with a
+// depth reading, at focal length `fx` (of the mask's resolution); at most
+// one per expected radius (the best), best first.
+std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& depth_m, double fx,
+                                           double diameter_m, const FruitShapeConfig& cfg);
 
 }  // namespace pushview

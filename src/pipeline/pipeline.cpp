@@ -208,11 +208,19 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   const std::optional<FruitType> type = cfg.fruit_type;
   // A requested target may be any fruit in view, not only the best ranked.
   const int max_candidates = cfg.target_px ? kMaxRequestCandidates : std::max(1, cfg.fruit.max_candidates);
-  const std::vector<FruitBlob> candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, cfg.fruit, type, max_candidates);
+  // A requested target: the frame's fruits first; when none is at the
+  // pixel, the fruits of a window around it, whose histograms are the
+  // fruit's there (fruit.request_window_diameters).
+  std::vector<FruitBlob> candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, cfg.fruit, type, max_candidates);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob =
       cfg.target_px ? requested_target(candidates, *cfg.target_px, f, cfg) : choose_target(candidates, f, cfg);
+  if (cfg.target_px && !blob && cfg.fruit.request_window_diameters > 0) {
+    candidates = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type,
+                                    cv::Point2d(cfg.target_px->x(), cfg.target_px->y()), max_candidates);
+    blob = requested_target(candidates, *cfg.target_px, f, cfg);
+  }
   clock.lap("target_choice");
   if (!blob) {
     r.status = Status::NoFruit;
