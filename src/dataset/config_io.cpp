@@ -35,6 +35,7 @@ template <class F> void visit(FruitSplitConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_cluster_vs_diameter", c.max_cluster_vs_diameter);
   f("min_core_radii", c.min_core_radii); f("peak_window_radii", c.peak_window_radii);
   f("merge_neck_ratio", c.merge_neck_ratio); f("depth_edge_radii", c.depth_edge_radii);
+  f("depth_noise_per_m2", c.depth_noise_per_m2);
   f("min_part_area_disc", c.min_part_area_disc);
 }
 template <class F> void visit(FruitSegmentationConfig& c, F&& f) {

@@ -109,6 +109,11 @@ struct FruitSplitConfig {
   double peak_window_radii = 0.6;      // maxima closer than this (in R) are one marker
   double merge_neck_ratio = 0.75;      // neighbours whose neck is this wide (vs the smaller peak) merge
   double depth_edge_radii = 0.3;       // depth steps between neighbouring pixels above this (in R) cut
+  // and above this times z^2 (m): a stereo camera's depth noise grows with
+  // z^2 (D435-like frames: 99% of neighbour steps on one fruit below
+  // 0.0075 z^2); 0 = the fixed step alone (neighbour noise then cuts a fruit
+  // beyond about 1.2 m into pieces).
+  double depth_noise_per_m2 = 0.012;
   double min_part_area_disc = 0.08;    // parts smaller than this share of the expected disc are dropped
 };
 

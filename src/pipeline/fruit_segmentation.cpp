@@ -249,7 +249,7 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
   }
   // Leaves share a green fruit's hue: cut the mask where the depth steps,
   // so that a fruit in front of leaves is a blob of its own.
-  if (green) mask.setTo(0, depth_edge_mask(mask, depth_m, cfg.split.depth_edge_radii * 0.5 * prof.diameter_m));
+  if (green) mask.setTo(0, depth_edge_mask(mask, depth_m, cfg.split.depth_edge_radii * 0.5 * prof.diameter_m, cfg.split.depth_noise_per_m2));
   if (cfg.open_kernel_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::Mat());
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
@@ -358,7 +358,8 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
   if (cand.disc)
     local = disc_part(local, depth_m(box), cand.disc_centre_px, cand.disc_radius_px, cand.z_lo_m, cand.z_hi_m, box.tl());
   else if (cand.green)
-    local.setTo(0, depth_edge_mask(local, depth_m(box), cfg.split.depth_edge_radii * 0.5 * cand.profile->diameter_m));
+    local.setTo(0, depth_edge_mask(local, depth_m(box), cfg.split.depth_edge_radii * 0.5 * cand.profile->diameter_m,
+                                     cfg.split.depth_noise_per_m2));
   if (cfg.open_kernel_px > 1)
     cv::morphologyEx(local, local, cv::MORPH_OPEN,
                      cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(cfg.open_kernel_px, cfg.open_kernel_px)));

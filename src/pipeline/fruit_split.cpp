@@ -15,9 +15,9 @@ namespace {
 
 }  // namespace
 
-cv::Mat depth_edge_mask(const cv::Mat& mask, const cv::Mat& depth_m, double step_m) {
+cv::Mat depth_edge_mask(const cv::Mat& mask, const cv::Mat& depth_m, double step_m, double noise_per_m2) {
   cv::Mat edge = cv::Mat::zeros(mask.size(), CV_8UC1);
-  const float step = static_cast<float>(step_m);
+  const float step_floor = static_cast<float>(step_m), noise = static_cast<float>(noise_per_m2);
   for (int r = 0; r < mask.rows; ++r) {
     const uchar* m = mask.ptr<uchar>(r);
     const float* z = depth_m.ptr<float>(r);
@@ -26,6 +26,7 @@ cv::Mat depth_edge_mask(const cv::Mat& mask, const cv::Mat& depth_m, double step
     uchar* e = edge.ptr<uchar>(r);
     for (int c = 0; c < mask.cols; ++c) {
       if (!m[c] || z[c] <= 0) continue;
+      const float step = std::max(step_floor, noise * z[c] * z[c]);
       if (c + 1 < mask.cols && m[c + 1] && z[c + 1] > 0 && std::abs(z[c + 1] - z[c]) > step) {
         // Mark the farther pixel: the nearer fruit keeps its outline.
         if (z[c + 1] > z[c]) e[c + 1] = 255; else e[c] = 255;
@@ -99,7 +100,7 @@ std::vector<cv::Mat> split_touching_fruit(const cv::Mat& mask, const cv::Mat& de
   // Depth discontinuities between neighbours separate fruits at different
   // depths even where their colours touch without a neck.
   cv::Mat core = mask.clone();
-  core.setTo(0, depth_edge_mask(mask, depth_m, cfg.depth_edge_radii * radius_m));
+  core.setTo(0, depth_edge_mask(mask, depth_m, cfg.depth_edge_radii * radius_m, cfg.depth_noise_per_m2));
   cv::Mat dist;
   cv::distanceTransform(core, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
 

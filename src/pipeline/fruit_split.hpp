@@ -24,9 +24,11 @@ namespace pushview {
 std::vector<cv::Mat> split_touching_fruit(const cv::Mat& mask, const cv::Mat& depth_m, double expected_diameter_px,
                                           double radius_m, const FruitSplitConfig& cfg);
 
-// Pixels of `mask` whose depth steps by more than step_m to a 4-neighbour
-// (both with a reading), the farther side marked: the outline between
-// things at different depths.
-cv::Mat depth_edge_mask(const cv::Mat& mask, const cv::Mat& depth_m, double step_m);
+// Pixels of `mask` whose depth steps by more than max(step_m, noise_per_m2
+// z^2) to a 4-neighbour (both with a reading), the farther side marked: the
+// outline between things at different depths. The z^2 term keeps a
+// stereo sensor's noise, which grows with the square of the depth, from
+// cutting a far fruit's own surface.
+cv::Mat depth_edge_mask(const cv::Mat& mask, const cv::Mat& depth_m, double step_m, double noise_per_m2 = 0);
 
 }  // namespace pushview
