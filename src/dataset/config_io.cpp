@@ -30,6 +30,8 @@ template <class F> void visit(FruitShapeConfig& c, F&& f) {
   f("seed_ring_radii", c.seed_ring_radii); f("seed_min_ring_share", c.seed_min_ring_share);
   f("seed_min_surface_share", c.seed_min_surface_share);
   f("seed_bulge_lo", c.seed_bulge_lo); f("seed_bulge_hi", c.seed_bulge_hi); f("seed_disc_radii", c.seed_disc_radii);
+  f("seed_outer_ring_radii", c.seed_outer_ring_radii); f("seed_min_curvature", c.seed_min_curvature);
+  f("seed_max", c.seed_max);
 }
 template <class F> void visit(FruitSplitConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_cluster_vs_diameter", c.max_cluster_vs_diameter);

@@ -97,6 +97,12 @@ struct FruitShapeConfig {
   double seed_min_surface_share = 0.75;
   double seed_bulge_lo = 0.08, seed_bulge_hi = 0.5;
   double seed_disc_radii = 1.15;
+  // and on a ring of seed_outer_ring_radii R the surface recedes by at least
+  // seed_min_curvature R more than on the first (curved, not a tilted or
+  // folded leaf); at most seed_max seeds (the best ring shares) per window.
+  double seed_outer_ring_radii = 0.85;
+  double seed_min_curvature = 0.1;
+  int seed_max = 16;
 };
 
 // Touching fruit split into one candidate each (fruit_split.hpp). Sizes are

@@ -129,26 +129,41 @@ std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
       if (!m[c] || z[c] <= 0) continue;
       const double r_px = radius_m * fx / z[c];
       if (r_px < 2) continue;
-      const double ring = cfg.seed_ring_radii * r_px;
+      // A grid of a quarter radius: the front is found within that, at a
+      // sixteenth of the cost.
+      const int step = std::max(1, static_cast<int>(0.25 * r_px));
+      if (r % step != 0 || c % step != 0) continue;
       // Ring points on something nearer (an occluder) or without a reading
       // neither support nor refute the sphere; the others must be on it.
-      int on = 0, off = 0;
-      double dz_sum = 0;
-      for (int k = 0; k < kRing; ++k) {
-        const int x = static_cast<int>(std::lround(c + ring * cs[k])), y = static_cast<int>(std::lround(r + ring * sn[k]));
-        if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows) continue;
-        const float zq = depth_m.at<float>(y, x);
-        const double dz = zq - z[c];
-        if (zq <= 0 || dz < -0.15 * radius_m) continue;
-        if (!mask.at<uchar>(y, x) || dz > 0.9 * radius_m) {
-          ++off;
-          continue;
+      auto ring_at = [&](double radii, int& on, int& off, double& bulge) {
+        const double ring = radii * r_px;
+        on = 0, off = 0;
+        double dz_sum = 0;
+        for (int k = 0; k < kRing; ++k) {
+          const int x = static_cast<int>(std::lround(c + ring * cs[k])), y = static_cast<int>(std::lround(r + ring * sn[k]));
+          if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows) continue;
+          const float zq = depth_m.at<float>(y, x);
+          const double dz = zq - z[c];
+          if (zq <= 0 || dz < -0.15 * radius_m) continue;
+          if (!mask.at<uchar>(y, x) || dz > 0.9 * radius_m) {
+            ++off;
+            continue;
+          }
+          ++on, dz_sum += dz;
         }
-        ++on, dz_sum += dz;
-      }
+        bulge = on > 0 ? dz_sum / on / radius_m : 0.0;
+      };
+      int on = 0, off = 0;
+      double bulge = 0;
+      ring_at(cfg.seed_ring_radii, on, off, bulge);
       if (on < cfg.seed_min_ring_share * kRing || on < cfg.seed_min_surface_share * (on + off)) continue;
-      const double bulge = dz_sum / on / radius_m;
       if (bulge < cfg.seed_bulge_lo || bulge > cfg.seed_bulge_hi) continue;
+      // Curved, not a tilted or folded plane: further out the surface
+      // recedes faster (a sphere: 0.47 R at 0.85 R against 0.2 R at 0.6 R).
+      int on_out = 0, off_out = 0;
+      double bulge_out = 0;
+      ring_at(cfg.seed_outer_ring_radii, on_out, off_out, bulge_out);
+      if (on_out < kRing / 4 || bulge_out < bulge + cfg.seed_min_curvature) continue;
       found.push_back({cv::Point(c, r), z[c], r_px, double(on) / kRing});
     }
   }
@@ -158,10 +173,12 @@ std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
     return a.score != b.score ? a.score > b.score : a.z_m < b.z_m;
   });
   std::vector<SphereSeed> kept;
+  cv::Mat taken = cv::Mat::zeros(mask.size(), CV_8UC1);
   for (const SphereSeed& s : found) {
-    bool near = false;
-    for (const SphereSeed& k : kept) near |= cv::norm(s.px - k.px) < std::max(s.radius_px, k.radius_px);
-    if (!near) kept.push_back(s);
+    if (taken.at<uchar>(s.px)) continue;
+    kept.push_back(s);
+    cv::circle(taken, s.px, static_cast<int>(std::ceil(s.radius_px)), 255, cv::FILLED);
+    if (static_cast<int>(kept.size()) >= cfg.seed_max) break;
   }
   return kept;
 }
