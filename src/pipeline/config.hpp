@@ -102,7 +102,7 @@ struct FruitShapeConfig {
   // folded leaf); at most seed_max seeds (the best ring shares) per window.
   double seed_outer_ring_radii = 0.85;
   double seed_min_curvature = 0.1;
-  int seed_max = 16;
+  int seed_max = 8;
 };
 
 // Touching fruit split into one candidate each (fruit_split.hpp). Sizes are

@@ -235,8 +235,11 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
       cand.disc_radius_px = cfg.shape.seed_disc_radii * seed.radius_px * scale;
       cand.z_lo_m = seed.z_m - 0.3 * r_m;
       cand.z_hi_m = seed.z_m + 1.0 * r_m;
-      cand.small_mask = disc_part(mask, depth_m, cv::Point2d(seed.px), cfg.shape.seed_disc_radii * seed.radius_px,
-                                  cand.z_lo_m, cand.z_hi_m, cv::Point(0, 0));
+      const double rs = cfg.shape.seed_disc_radii * seed.radius_px;
+      const int ri = static_cast<int>(std::ceil(rs));
+      const cv::Rect db = cv::Rect(seed.px.x - ri, seed.px.y - ri, 2 * ri + 1, 2 * ri + 1) & cv::Rect(0, 0, mask.cols, mask.rows);
+      cand.small_mask = cv::Mat::zeros(mask.size(), CV_8UC1);
+      disc_part(mask(db), depth_m(db), cv::Point2d(seed.px), rs, cand.z_lo_m, cand.z_hi_m, db.tl()).copyTo(cand.small_mask(db));
       const double area = cv::countNonZero(cand.small_mask);
       if (area * a2s < min_blob_area(prof, fx, seed.z_m, cfg)) continue;
       cand.small_bbox = cv::boundingRect(cand.small_mask);

@@ -131,7 +131,7 @@ std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
       if (r_px < 2) continue;
       // A grid of a quarter radius: the front is found within that, at a
       // sixteenth of the cost.
-      const int step = std::max(1, static_cast<int>(0.25 * r_px));
+      const int step = std::max(2, static_cast<int>(0.25 * r_px));
       if (r % step != 0 || c % step != 0) continue;
       // Ring points on something nearer (an occluder) or without a reading
       // neither support nor refute the sphere; the others must be on it.
