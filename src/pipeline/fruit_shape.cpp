@@ -129,7 +129,7 @@ std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
       if (!m[c] || z[c] <= 0) continue;
       const double r_px = radius_m * fx / z[c];
       if (r_px < 2) continue;
-      // A grid of a quarter radius: the front is found within that, at a
+      // A grid of a quarter radius (at least 2 px): the front is found within that, at a
       // sixteenth of the cost.
       const int step = std::max(2, static_cast<int>(0.25 * r_px));
       if (r % step != 0 || c % step != 0) continue;
@@ -140,7 +140,7 @@ std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
         on = 0, off = 0;
         double dz_sum = 0;
         for (int k = 0; k < kRing; ++k) {
-          const int x = static_cast<int>(std::lround(c + ring * cs[k])), y = static_cast<int>(std::lround(r + ring * sn[k]));
+          const int x = cvRound(c + ring * cs[k]), y = cvRound(r + ring * sn[k]);
           if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows) continue;
           const float zq = depth_m.at<float>(y, x);
           const double dz = zq - z[c];
