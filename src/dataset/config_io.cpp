@@ -26,12 +26,18 @@ template <class F> void visit(FruitShapeConfig& c, F&& f) {
   f("reject_non_spheres", c.reject_non_spheres); f("min_support_disc", c.min_support_disc);
   f("min_points", c.min_points); f("sphere_radius_lo", c.sphere_radius_lo);
   f("sphere_radius_hi", c.sphere_radius_hi); f("max_rms_radii", c.max_rms_radii);
-  f("min_solidity", c.min_solidity);
+  f("min_solidity", c.min_solidity); f("sphere_seeds", c.sphere_seeds);
+  f("seed_ring_radii", c.seed_ring_radii); f("seed_min_ring_share", c.seed_min_ring_share);
+  f("seed_min_surface_share", c.seed_min_surface_share);
+  f("seed_bulge_lo", c.seed_bulge_lo); f("seed_bulge_hi", c.seed_bulge_hi); f("seed_disc_radii", c.seed_disc_radii);
+  f("seed_outer_ring_radii", c.seed_outer_ring_radii); f("seed_min_curvature", c.seed_min_curvature);
+  f("seed_max", c.seed_max);
 }
 template <class F> void visit(FruitSplitConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_cluster_vs_diameter", c.max_cluster_vs_diameter);
   f("min_core_radii", c.min_core_radii); f("peak_window_radii", c.peak_window_radii);
   f("merge_neck_ratio", c.merge_neck_ratio); f("depth_edge_radii", c.depth_edge_radii);
+  f("depth_noise_per_m2", c.depth_noise_per_m2);
   f("min_part_area_disc", c.min_part_area_disc);
 }
 template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
@@ -49,6 +55,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("min_fill_ratio", c.min_fill_ratio);
   f("max_candidates", c.max_candidates); f("open_kernel_px", c.open_kernel_px);
   f("merge_depth_m", c.merge_depth_m); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
+  f("request_window_diameters", c.request_window_diameters);
   f("split", c.split); f("shape", c.shape);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {
