@@ -74,6 +74,14 @@ template <class F> void visit(BranchSegmentationConfig& c, F&& f) {
   f("leaf_hue_lo", c.leaf_hue_lo); f("leaf_hue_hi", c.leaf_hue_hi); f("leaf_sat_min", c.leaf_sat_min);
   f("max_depth_behind_fruit_m", c.max_depth_behind_fruit_m); f("open_kernel_px", c.open_kernel_px);
 }
+template <class F> void visit(BranchDepthConfig& c, F&& f) {
+  f("enabled", c.enabled); f("offset_near_m", c.offset_near_m); f("offset_far_m", c.offset_far_m);
+  f("margin_m", c.margin_m); f("margin_per_m2", c.margin_per_m2); f("median_filter", c.median_filter);
+  f("holes_are_far", c.holes_are_far); f("exclude_leaf_colour", c.exclude_leaf_colour);
+  f("max_width_m", c.max_width_m); f("min_elongation", c.min_elongation); f("min_length_m", c.min_length_m);
+  f("open_kernel_px", c.open_kernel_px); f("colour_support_m", c.colour_support_m);
+  f("colour_max_width", c.colour_max_width);
+}
 template <class F> void visit(Hough2DConfig& c, F&& f) {
   f("rho_res_px", c.rho_res_px); f("theta_res_rad", c.theta_res_rad); f("threshold", c.threshold);
   f("min_length_px", c.min_length_px); f("max_gap_px", c.max_gap_px); f("rho_th_px", c.rho_th_px);
@@ -106,7 +114,7 @@ template <class F> void visit(TargetChoiceConfig& c, F&& f) {
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse); f("occluder", c.occluder);
   f("view_gradient", c.view_gradient); f("colour_constancy", c.colour_constancy);
-  f("branch", c.branch); f("hough2d", c.hough2d); f("hough3d", c.hough3d); f("ransac", c.ransac);
+  f("branch", c.branch); f("branch_depth", c.branch_depth); f("hough2d", c.hough2d); f("hough3d", c.hough3d); f("ransac", c.ransac);
   f("line_decision", c.line_decision); f("push", c.push); f("target", c.target);
   f("always_detect_lines", c.always_detect_lines);
 }

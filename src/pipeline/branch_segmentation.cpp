@@ -3,6 +3,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/branch_depth.hpp"
 #include "pipeline/colour_constancy.hpp"
 
 namespace pushview {
@@ -41,15 +42,55 @@ cv::Mat segment_branches(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::M
   return out;
 }
 
-cv::Mat segment_branches_bgr(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& fruit_mask,
-                             double max_depth_m, const ColourConstancyConfig& colour,
-                             const BranchSegmentationConfig& cfg) {
+cv::Mat branch_hsv(const cv::Mat& bgr, const cv::Mat& depth_m, double max_depth_m, const ColourConstancyConfig& colour) {
   cv::Mat in_range;
   if (colour.enabled) in_range = (depth_m > 0) & (depth_m < static_cast<float>(max_depth_m));
   const cv::Mat normalised = normalise_colour(bgr, in_range, colour);
   cv::Mat hsv;
   cv::cvtColor(normalised, hsv, cv::COLOR_BGR2HSV);
-  return segment_branches(hsv, depth_m, fruit_mask, max_depth_m, cfg);
+  return hsv;
+}
+
+cv::Mat segment_branches_bgr(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& fruit_mask,
+                             double max_depth_m, const ColourConstancyConfig& colour,
+                             const BranchSegmentationConfig& cfg) {
+  return segment_branches(branch_hsv(bgr, depth_m, max_depth_m, colour), depth_m, fruit_mask, max_depth_m, cfg);
+}
+
+cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& fruit_mask,
+                               const Intrinsics& K, double max_depth_m, const ColourConstancyConfig& colour,
+                               const BranchSegmentationConfig& cfg, const BranchDepthConfig& depth_cfg) {
+  const cv::Mat hsv = branch_hsv(bgr, depth_m, max_depth_m, colour);
+  cv::Mat out = segment_branches(hsv, depth_m, fruit_mask, max_depth_m, cfg);
+  if (!depth_cfg.enabled) return out;
+  const cv::Mat from_depth = branch_pixels_from_depth(depth_m, hsv, fruit_mask, K, max_depth_m, cfg, depth_cfg);
+  if (depth_cfg.colour_max_width) {
+    // The bark-coloured parts wider than a branch (a trunk or wall behind
+    // the tree, the ground at dusk) are no branch a push moves; a closing
+    // first, so that a speckled wide surface reads as wide.
+    cv::Mat closed;
+    cv::morphologyEx(out, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
+    cv::Mat wide = closed.clone();
+    remove_wide_parts(closed, depth_m, K, depth_cfg.max_width_m);
+    wide.setTo(0, closed);  // what the filter removed
+    out.setTo(0, wide);
+  }
+  if (depth_cfg.colour_support_m > 0) {
+    // Colour pixels count only within colour_support_m (metric, at their own
+    // depth) of depth evidence: a bark-coloured wall behind the tree is no branch.
+    cv::Mat dist_px;
+    cv::distanceTransform(from_depth == 0, dist_px, cv::DIST_L2, 3);
+    const double f = 0.5 * (K.fx + K.fy);
+    for (int r = 0; r < out.rows; ++r) {
+      uchar* o = out.ptr<uchar>(r);
+      const float* d = dist_px.ptr<float>(r);
+      const float* z = depth_m.ptr<float>(r);
+      for (int c = 0; c < out.cols; ++c)
+        if (o[c] && d[c] * z[c] / f > depth_cfg.colour_support_m) o[c] = 0;
+    }
+  }
+  out |= from_depth;
+  return out;
 }
 
 }  // namespace pushview

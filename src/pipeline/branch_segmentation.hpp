@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/camera.hpp"
 #include "pipeline/config.hpp"
 
 namespace pushview {
@@ -21,5 +22,17 @@ cv::Mat segment_branches(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::M
 cv::Mat segment_branches_bgr(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& fruit_mask,
                              double max_depth_m, const ColourConstancyConfig& colour,
                              const BranchSegmentationConfig& cfg);
+
+// The HSV image the colour rule reads: the frame after colour constancy
+// (statistics over pixels with depth in (0, max_depth_m)), or its own HSV.
+cv::Mat branch_hsv(const cv::Mat& bgr, const cv::Mat& depth_m, double max_depth_m, const ColourConstancyConfig& colour);
+
+// Colour evidence fused with depth geometry (branch_depth.hpp): the colour
+// rule's pixels (kept only near depth evidence when
+// depth_cfg.colour_support_m > 0) united with the depth-ridge branch pixels.
+// With depth_cfg.enabled false, exactly segment_branches_bgr.
+cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& fruit_mask,
+                               const Intrinsics& K, double max_depth_m, const ColourConstancyConfig& colour,
+                               const BranchSegmentationConfig& cfg, const BranchDepthConfig& depth_cfg);
 
 }  // namespace pushview

@@ -201,6 +201,34 @@ struct BranchSegmentationConfig {
   int open_kernel_px = 3;
 };
 
+// Branch pixels from depth geometry beside the colour rule (branch_depth.hpp;
+// not in the paper, whose bark colour window finds nothing at dusk, on a
+// bark-coloured background or against the light). enabled = false restores
+// the printed colour-only rule.
+struct BranchDepthConfig {
+  bool enabled = true;
+  // Side offsets (m) at which both sides must lie behind the pixel: about
+  // 1.3 and 2.7 times the radius of the thin (1.5 cm) branches a push moves.
+  double offset_near_m = 0.02, offset_far_m = 0.04;
+  double margin_m = 0.02;       // a side is behind when this much deeper
+  double margin_per_m2 = 0.005; // plus this times z^2 (stereo depth noise grows with z^2)
+  bool median_filter = true;    // 5x5 median of the depth before the test (speckle)
+  bool holes_are_far = true;    // a side without a depth reading (sky, out of range) counts as behind
+  bool exclude_leaf_colour = true;  // ridge pixels in branch.leaf_* (green leaves) are not branch
+  double max_width_m = 0.05;    // pieces wider (twice the inscribed radius) are no branch a push moves, nor fruit
+  double min_elongation = 3;    // piece length (area / width) over width: leaves and fruit are compact
+  double min_length_m = 0.04;   // shorter pieces are noise
+  int open_kernel_px = 3;
+  // Colour pixels are kept only near depth evidence: within this many metres
+  // (image distance at their depth) of a depth-branch pixel, so that a
+  // bark-coloured background wall is not branch. 0 = colour pixels kept as
+  // the colour rule gives them (union).
+  double colour_support_m = 0.0;
+  // The colour rule's pixels in parts wider than max_width_m are dropped too
+  // (a bark-coloured trunk, wall or ground behind the tree). false: kept.
+  bool colour_max_width = true;
+};
+
 struct Hough2DConfig {
   double rho_res_px = 1.0;
   double theta_res_rad = 0.0174533;  // 1 degree
@@ -296,6 +324,7 @@ struct PipelineConfig {
   ViewGradientConfig view_gradient;
   ColourConstancyConfig colour_constancy;  // used by the branch segmentation
   BranchSegmentationConfig branch;
+  BranchDepthConfig branch_depth;
   Hough2DConfig hough2d;
   Hough3DConfig hough3d;
   LineDecisionConfig line_decision;

@@ -69,9 +69,13 @@ cv::Mat occluder_mask(const cv::Mat& depth_roi, const cv::Mat& visible_roi, cons
 
 void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const cv::Mat& fruit_mask, double max_depth,
                   const PipelineConfig& cfg, StageClock& clock) {
-  const cv::Mat branch = cfg.colour_constancy.enabled
-                             ? segment_branches_bgr(f.bgr, f.depth_m, fruit_mask, max_depth, cfg.colour_constancy, cfg.branch)
-                             : segment_branches(hsv, f.depth_m, fruit_mask, max_depth, cfg.branch);
+  // Colour (Sec. V-B, after colour constancy) beside depth geometry
+  // (branch_depth.hpp); branch_depth.enabled = false: colour only.
+  const cv::Mat branch =
+      cfg.colour_constancy.enabled || cfg.branch_depth.enabled
+          ? segment_branches_fused(f.bgr, f.depth_m, fruit_mask, f.K, max_depth, cfg.colour_constancy, cfg.branch,
+                                   cfg.branch_depth)
+          : segment_branches(hsv, f.depth_m, fruit_mask, max_depth, cfg.branch);
   clock.lap("branch_segmentation");
   const std::vector<BranchSegment2D> segs2d = detect_segments_2d(branch, cfg.hough2d);
   for (const auto& s : segs2d) r.lines_2d.push_back(s.seg);
