@@ -86,6 +86,7 @@ template <class F> void visit(Hough2DConfig& c, F&& f) {
   f("rho_res_px", c.rho_res_px); f("theta_res_rad", c.theta_res_rad); f("threshold", c.threshold);
   f("min_length_px", c.min_length_px); f("max_gap_px", c.max_gap_px); f("rho_th_px", c.rho_th_px);
   f("theta_th_rad", c.theta_th_rad); f("max_segments", c.max_segments);
+  f("reference_width_px", c.reference_width_px);
 }
 template <class F> void visit(Hough3DConfig& c, F&& f) {
   f("d_pi_m", c.d_pi_m); f("extent_margin_px", c.extent_margin_px); f("cell_m", c.cell_m);

@@ -226,6 +226,8 @@ struct BranchDepthConfig {
   double colour_support_m = 0.0;
   // The colour rule's pixels in parts wider than max_width_m are dropped too
   // (a bark-coloured trunk, wall or ground behind the tree). false: kept.
+  // (The whole shape test on them, elongation too, measured worse: recall
+  // 0.70 -> 0.66 on benchmarks/scenes.)
   bool colour_max_width = true;
 };
 
@@ -234,7 +236,14 @@ struct Hough2DConfig {
   double theta_res_rad = 0.0174533;  // 1 degree
   int threshold = 20;
   double min_length_px = 25;  // short: a curved branch is a chain of short straight pieces
-  double max_gap_px = 8;
+  // Measured on the coverage metric (docs/format.md) with the depth-ridge
+  // mask: 16 bridges leaves across a branch (benchmarks/scenes recall 0.68 ->
+  // 0.70 with hough3d.min_length_m 0.06; 8 was the earlier value).
+  double max_gap_px = 16;
+  // The pixel lengths and votes above (min_length_px, max_gap_px, rho_th_px,
+  // threshold) hold for an image this wide and scale with the frame's width,
+  // so that a 1280-px frame is treated as a 640-px one. 0: taken as they are.
+  double reference_width_px = 640;
   double rho_th_px = 25;             // paper, Sec. VII (15-25 in other scenes)
   double theta_th_rad = 0.5235988;   // pi/6, paper Sec. VII
   int max_segments = 40;             // longest kept; bounds the 3D stage's work
@@ -246,7 +255,10 @@ struct Hough3DConfig {
   double extent_margin_px = 10;    // and whose projection falls along the 2D segment
   double cell_m = 0.005;           // the in-plane raster ("new 2D image") cell
   int threshold = 6;               // second Hough votes, in cells
-  double min_length_m = 0.03;
+  // Measured on the coverage metric: 0.03 let short pieces of background
+  // texture through (benchmarks/scenes precision 0.81; 0.06: 0.95, recall
+  // 0.71 -> 0.70 with hough2d.max_gap_px 16).
+  double min_length_m = 0.06;
   double max_gap_m = 0.02;
   int point_stride = 2;            // every 2nd pixel in u and v: 4x faster, same accuracy
   double merge_angle_rad = 0.17;   // 3D duplicates: within ~10 degrees and

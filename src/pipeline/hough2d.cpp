@@ -71,8 +71,11 @@ std::vector<BranchSegment2D> detect_segments_2d(const cv::Mat& branch_mask, cons
   cv::dilate(dist, dil, cv::Mat());
   ridge = (dist >= dil - 0.75f) & (dist >= 1.0f);  // near-maxima: a connected ridge, not a dotted one
   std::vector<cv::Vec4i> raw;
-  cv::HoughLinesP(ridge, raw, cfg.rho_res_px, cfg.theta_res_rad, std::max(1, cfg.threshold / kScale),
-                  cfg.min_length_px / kScale, cfg.max_gap_px / kScale);
+  // Pixel lengths are for an image reference_width_px wide (config.hpp).
+  const double px_scale = cfg.reference_width_px > 0 ? branch_mask.cols / cfg.reference_width_px : 1.0;
+  const int votes = std::max(1, static_cast<int>(std::lround(px_scale * cfg.threshold / kScale)));
+  cv::HoughLinesP(ridge, raw, cfg.rho_res_px, cfg.theta_res_rad, votes,
+                  px_scale * cfg.min_length_px / kScale, px_scale * cfg.max_gap_px / kScale);
   std::vector<BranchSegment2D> segs;
   segs.reserve(raw.size());
   const double off = 0.5 * (kScale - 1);  // centre of a half-resolution pixel in full-resolution pixels
@@ -91,7 +94,7 @@ std::vector<BranchSegment2D> detect_segments_2d(const cv::Mat& branch_mask, cons
     b.radius_px = n ? kScale * sum / n : 0.0;
     segs.push_back(b);
   }
-  segs = remove_similar_lines(std::move(segs), cfg.rho_th_px, cfg.theta_th_rad);
+  segs = remove_similar_lines(std::move(segs), px_scale * cfg.rho_th_px, cfg.theta_th_rad);
   if (static_cast<int>(segs.size()) > cfg.max_segments) segs.resize(static_cast<size_t>(cfg.max_segments));
   return segs;
 }
