@@ -81,7 +81,12 @@ void bm_stage(benchmark::State& st, const Frame* f, int stage) {
   cin.occluder_mask = cv::Mat::zeros(roi.size(), CV_8UC1);
   cin.expected_diameter_px = prior;
   const CompletionOutput cout = est.complete(cin);
-  const cv::Mat branch = segment_branches(hsv, f->depth_m, blob->mask, 2.0, cfg.branch);
+  // The pipeline's branch mask: colour beside depth ridges (branch_depth.hpp).
+  auto branch_mask = [&] {
+    return segment_branches_fused(f->bgr, f->depth_m, blob->mask, f->K, 2.0, cfg.colour_constancy, cfg.branch,
+                                  cfg.branch_depth);
+  };
+  const cv::Mat branch = branch_mask();
   const auto segs2d = detect_segments_2d(branch, cfg.hough2d);
   const auto lines = detect_segments_3d(segs2d, branch, f->depth_m, f->K, cfg.hough3d);
   const PipelineResult full = run_pipeline(*f, cfg, est);
@@ -91,7 +96,7 @@ void bm_stage(benchmark::State& st, const Frame* f, int stage) {
       case 1: benchmark::DoNotOptimize(segment_target_fruit(hsv, f->depth_m, f->K, cfg.fruit, std::nullopt)); break;
       case 2: benchmark::DoNotOptimize(est.complete(cin)); break;
       case 3: benchmark::DoNotOptimize(view_gradient(cin.visible_mask, cout.full_mask, cfg.view_gradient)); break;
-      case 4: benchmark::DoNotOptimize(segment_branches(hsv, f->depth_m, blob->mask, 2.0, cfg.branch)); break;
+      case 4: benchmark::DoNotOptimize(branch_mask()); break;
       case 5: benchmark::DoNotOptimize(detect_segments_2d(branch, cfg.hough2d)); break;
       case 6: benchmark::DoNotOptimize(detect_segments_3d(segs2d, branch, f->depth_m, f->K, cfg.hough3d)); break;
       case 7: {

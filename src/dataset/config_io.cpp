@@ -100,6 +100,7 @@ template <class F> void visit(RansacLinesConfig& c, F&& f) {
   f("point_stride", c.point_stride); f("voxel_m", c.voxel_m); f("inlier_dist_m", c.inlier_dist_m);
   f("max_iterations", c.max_iterations); f("max_lines", c.max_lines); f("min_inliers", c.min_inliers);
   f("max_gap_m", c.max_gap_m); f("min_length_m", c.min_length_m); f("min_segment_points", c.min_segment_points);
+  f("max_points", c.max_points);
 }
 template <class F> void visit(LineDecisionConfig& c, F&& f) {
   f("frustum_margin", c.frustum_margin); f("d_v_m", c.d_v_m); f("distance_weight", c.distance_weight);

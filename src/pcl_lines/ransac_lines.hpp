@@ -3,7 +3,9 @@
 // pcl::PointCloud, a voxel-grid filter, then one line after the other by
 // pcl::SACSegmentation with SACMODEL_LINE (its inliers removed before the
 // next), each inlier set cut into segments where consecutive inliers along
-// the line are further apart than max_gap_m. The 2D segments are not used:
+// the line are further apart than max_gap_m. At most max_points voxels
+// enter RANSAC (a seeded random subsample; the counts and the gap then
+// scale with the kept share), so a large mask's time stays bounded. The 2D segments are not used:
 // this is the estimator a user would reach for on the point cloud alone.
 #pragma once
 

@@ -288,6 +288,11 @@ struct RansacLinesConfig {
   double max_gap_m = 0.02;         // as hough3d.max_gap_m: inliers further apart are two segments
   double min_length_m = 0.03;      // as hough3d.min_length_m
   int min_segment_points = 6;      // a piece with fewer voxels is dropped
+  // At most this many voxels enter RANSAC (a seeded random subsample), so
+  // that a large mask's time stays bounded; 0 = no cap. Lines are found at
+  // the same relative inlier density, so min_inliers and min_segment_points
+  // scale by the kept share.
+  int max_points = 4000;
 };
 
 // Sec. VI-A: the view frustum (elliptical cone from the camera to the fruit)
