@@ -27,7 +27,7 @@ TEST_CASE("inliers along a line are cut at gaps wider than max_gap", "[ransac]")
   CHECK(cut_at_gaps({0.2}, 0.02, 1).size() == 1);
 }
 
-TEST_CASE("RANSAC lines find two rendered cylinders within 2 cm and 5 degrees", "[ransac]") {
+TEST_CASE("RANSAC lines find two rendered cylinders within 2 cm and 5 degrees, with and without a point cap", "[ransac]") {
   RayScene s;
   const cv::Vec3b bark{62, 78, 96};
   s.cylinders.push_back({{-0.20, 0.06, 0.58}, {0.18, -0.08, 0.66}, 0.010, bark});
@@ -37,20 +37,28 @@ TEST_CASE("RANSAC lines find two rendered cylinders within 2 cm and 5 degrees", 
   cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
   const BranchSegmentationConfig bcfg;
   const cv::Mat branch = segment_branches(hsv, r.frame.depth_m, cv::Mat(), 3.0, bcfg);
-  const RansacLines est{RansacLinesConfig{}};
-  CHECK(est.name() == "ransac");
-  const auto found = est.detect({}, branch, r.frame.depth_m, r.frame.K);
-  REQUIRE(found.size() >= 2);
-  for (const auto& c : s.cylinders) {
-    double best = 1e9, angle = 90;
-    for (const auto& f : found) {
-      // End points to the axis line (the front surface is up to a radius
-      // in front of it: RANSAC has no offset to the axis).
-      const double d = max_endpoint_distance(f, c.a, c.b);
-      if (d < best) best = d, angle = line_angle(f.p1_m - f.p0_m, c.b - c.a) * 180.0 / M_PI;
+  // Without a point cap, with the default one, and capped to 200 voxels (a
+  // quarter of the two branches' voxels): the lines stay.
+  for (int max_points : {0, RansacLinesConfig{}.max_points, 200}) {
+    INFO("max_points " << max_points);
+    RansacLinesConfig rcfg;
+    rcfg.max_points = max_points;
+    const RansacLines est{rcfg};
+    CHECK(est.name() == "ransac");
+    const auto found = est.detect({}, branch, r.frame.depth_m, r.frame.K);
+    REQUIRE(found.size() >= 2);
+    for (const auto& c : s.cylinders) {
+      double best = 1e9, angle = 90;
+      for (const auto& f : found) {
+        // End points to the axis line (the front surface is up to a radius
+        // in front of it: RANSAC has no offset to the axis).
+        const double d = max_endpoint_distance(f, c.a, c.b);
+        if (d < best) best = d, angle = line_angle(f.p1_m - f.p0_m, c.b - c.a) * 180.0 / M_PI;
+      }
+      CHECK(best < 0.02);
+      CHECK(angle < 5.0);
     }
-    CHECK(best < 0.02);
-    CHECK(angle < 5.0);
   }
+  const RansacLines est{RansacLinesConfig{}};
   CHECK(est.detect({}, cv::Mat(), r.frame.depth_m, r.frame.K).empty());
 }
