@@ -235,12 +235,49 @@ struct BranchSegmentationConfig {
   int open_kernel_px = 3;
 };
 
+// Branch pixels from depth geometry beside the colour rule (branch_depth.hpp;
+// not in the paper, whose bark colour window finds nothing at dusk, on a
+// bark-coloured background or against the light). enabled = false restores
+// the printed colour-only rule.
+struct BranchDepthConfig {
+  bool enabled = true;
+  // Side offsets (m) at which both sides must lie behind the pixel: about
+  // 1.3 and 2.7 times the radius of the thin (1.5 cm) branches a push moves.
+  double offset_near_m = 0.02, offset_far_m = 0.04;
+  double margin_m = 0.02;       // a side is behind when this much deeper
+  double margin_per_m2 = 0.005; // plus this times z^2 (stereo depth noise grows with z^2)
+  bool median_filter = true;    // 5x5 median of the depth before the test (speckle)
+  bool holes_are_far = true;    // a side without a depth reading (sky, out of range) counts as behind
+  bool exclude_leaf_colour = true;  // ridge pixels in branch.leaf_* (green leaves) are not branch
+  double max_width_m = 0.05;    // pieces wider (twice the inscribed radius) are no branch a push moves, nor fruit
+  double min_elongation = 3;    // piece length (area / width) over width: leaves and fruit are compact
+  double min_length_m = 0.04;   // shorter pieces are noise
+  int open_kernel_px = 3;
+  // Colour pixels are kept only near depth evidence: within this many metres
+  // (image distance at their depth) of a depth-branch pixel, so that a
+  // bark-coloured background wall is not branch. 0 = colour pixels kept as
+  // the colour rule gives them (union).
+  double colour_support_m = 0.0;
+  // The colour rule's pixels in parts wider than max_width_m are dropped too
+  // (a bark-coloured trunk, wall or ground behind the tree). false: kept.
+  // (The whole shape test on them, elongation too, measured worse: recall
+  // 0.70 -> 0.66 on benchmarks/scenes.)
+  bool colour_max_width = true;
+};
+
 struct Hough2DConfig {
   double rho_res_px = 1.0;
   double theta_res_rad = 0.0174533;  // 1 degree
   int threshold = 20;
   double min_length_px = 25;  // short: a curved branch is a chain of short straight pieces
-  double max_gap_px = 8;
+  // Measured on the coverage metric (docs/format.md) with the depth-ridge
+  // mask: 16 bridges leaves across a branch (benchmarks/scenes recall 0.68 ->
+  // 0.70 with hough3d.min_length_m 0.06; 8 was the earlier value).
+  double max_gap_px = 16;
+  // The pixel lengths and votes above (min_length_px, max_gap_px, rho_th_px,
+  // threshold) hold for an image this wide and scale with the frame's width,
+  // so that a 1280-px frame is treated as a 640-px one. 0: taken as they are.
+  double reference_width_px = 640;
   double rho_th_px = 25;             // paper, Sec. VII (15-25 in other scenes)
   double theta_th_rad = 0.5235988;   // pi/6, paper Sec. VII
   int max_segments = 40;             // longest kept; bounds the 3D stage's work
@@ -252,7 +289,10 @@ struct Hough3DConfig {
   double extent_margin_px = 10;    // and whose projection falls along the 2D segment
   double cell_m = 0.005;           // the in-plane raster ("new 2D image") cell
   int threshold = 6;               // second Hough votes, in cells
-  double min_length_m = 0.03;
+  // Measured on the coverage metric: 0.03 let short pieces of background
+  // texture through (benchmarks/scenes precision 0.81; 0.06: 0.95, recall
+  // 0.71 -> 0.70 with hough2d.max_gap_px 16).
+  double min_length_m = 0.06;
   double max_gap_m = 0.02;
   int point_stride = 2;            // every 2nd pixel in u and v: 4x faster, same accuracy
   double merge_angle_rad = 0.17;   // 3D duplicates: within ~10 degrees and
@@ -282,6 +322,11 @@ struct RansacLinesConfig {
   double max_gap_m = 0.02;         // as hough3d.max_gap_m: inliers further apart are two segments
   double min_length_m = 0.03;      // as hough3d.min_length_m
   int min_segment_points = 6;      // a piece with fewer voxels is dropped
+  // At most this many voxels enter RANSAC (a seeded random subsample), so
+  // that a large mask's time stays bounded; 0 = no cap. Lines are found at
+  // the same relative inlier density, so min_inliers and min_segment_points
+  // scale by the kept share.
+  int max_points = 4000;
 };
 
 // Sec. VI-A: the view frustum (elliptical cone from the camera to the fruit)
@@ -330,6 +375,7 @@ struct PipelineConfig {
   ViewGradientConfig view_gradient;
   ColourConstancyConfig colour_constancy;  // used by the branch segmentation
   BranchSegmentationConfig branch;
+  BranchDepthConfig branch_depth;
   Hough2DConfig hough2d;
   Hough3DConfig hough3d;
   LineDecisionConfig line_decision;
