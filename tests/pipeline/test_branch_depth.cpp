@@ -14,6 +14,7 @@
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/pipeline.hpp"
+#include "support/line_coverage.hpp"
 #include "support/raycast.hpp"
 
 using namespace pushview;
@@ -30,28 +31,7 @@ cv::Mat bar_depth(const Intrinsics& K, double width_m, float z_bar, float z_back
   return z;
 }
 
-double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + t * ab - p).norm();
-}
-
-// Coverage (docs/format.md): share of the branch's 1 cm samples within 3 cm
-// of a line within 15 degrees; and the share of lines lying on the branch.
-double coverage(const std::vector<Segment3D>& lines, const Cylinder& c) {
-  const double len = (c.b - c.a).norm();
-  const int n = static_cast<int>(std::floor(len / 0.01)) + 1;
-  int covered = 0;
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d p = c.a + (c.b - c.a) * std::min(1.0, i * 0.01 / len);
-    for (const auto& l : lines)
-      if (line_angle(l.p1_m - l.p0_m, c.b - c.a) < 15 * M_PI / 180 && point_segment_distance(p, l.p0_m, l.p1_m) < 0.03) {
-        ++covered;
-        break;
-      }
-  }
-  return double(covered) / n;
-}
+// Coverage (support/line_coverage.hpp); and the share of lines lying on the branch.
 double share_on_branch(const std::vector<Segment3D>& lines, const Cylinder& c) {
   if (lines.empty()) return 0.0;
   int on = 0;
@@ -61,7 +41,7 @@ double share_on_branch(const std::vector<Segment3D>& lines, const Cylinder& c) {
     int t = 0;
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d p = l.p0_m + (l.p1_m - l.p0_m) * std::min(1.0, i * 0.01 / std::max(len, 1e-9));
-      if (point_segment_distance(p, c.a, c.b) < 0.03 && line_angle(l.p1_m - l.p0_m, c.b - c.a) < 15 * M_PI / 180) ++t;
+      if (point_segment_distance<3>(p, c.a, c.b) < 0.03 && line_angle(l.p1_m - l.p0_m, c.b - c.a) < 15 * M_PI / 180) ++t;
     }
     if (2 * t >= n) ++on;
   }
@@ -136,7 +116,7 @@ TEST_CASE("a dim dusk frame with a bark-coloured background recalls its occludin
   const EllipseCompletion completion(cfg.ellipse);
   const PipelineResult with_depth = run_pipeline(r.frame, cfg, completion);
   INFO("lines with depth: " << with_depth.lines.size());
-  CHECK(coverage(with_depth.lines, occluder) >= 0.5);
+  CHECK(branch_coverage(with_depth.lines, occluder) >= 0.5);
   CHECK(share_on_branch(with_depth.lines, occluder) == Approx(1.0));
 
   // The printed colour-only rule takes the bark-coloured wall for branches.

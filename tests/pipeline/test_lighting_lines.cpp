@@ -13,6 +13,7 @@
 #include "pipeline/colour_constancy.hpp"
 #include "pipeline/hough2d.hpp"
 #include "pipeline/hough3d.hpp"
+#include "support/line_coverage.hpp"
 #include "support/raycast.hpp"
 
 using namespace pushview;
@@ -61,29 +62,15 @@ Rendered tree() {
   return {r.frame, r.ids};
 }
 
-double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + t * ab - p).norm();
-}
-
-// Coverage rule (docs/format.md): samples every 1 cm, covered when a line
-// within 15 degrees passes within 3 cm; recalled at >= 50% or >= 10 cm.
+// Coverage rule (docs/format.md): recalled at >= 50% of the 1 cm samples
+// (support/line_coverage.hpp) or >= 10 cm.
 double recall(const std::vector<Segment3D>& lines, const std::vector<Cylinder>& branches) {
   int recalled = 0;
   for (const auto& c : branches) {
+    const double covered = branch_coverage(lines, c);
     const double len = (c.b - c.a).norm();
     const int n = static_cast<int>(std::floor(len / 0.01)) + 1;
-    int covered = 0;
-    for (int i = 0; i < n; ++i) {
-      const Eigen::Vector3d p = c.a + (c.b - c.a) * std::min(1.0, i * 0.01 / len);
-      for (const auto& l : lines)
-        if (line_angle(l.p1_m - l.p0_m, c.b - c.a) < 15 * M_PI / 180 && point_segment_distance(p, l.p0_m, l.p1_m) < 0.03) {
-          ++covered;
-          break;
-        }
-    }
-    if (covered * 2 >= n || covered >= 10) ++recalled;
+    if (covered >= 0.5 || std::lround(covered * n) >= 10) ++recalled;
   }
   return double(recalled) / double(branches.size());
 }
