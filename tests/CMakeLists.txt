@@ -56,7 +56,7 @@ add_test(NAME "layers: the check catches an upward include"
 # the benchmark scenes as 4 shards, the merged summary equal to the unsharded one.
 add_test(NAME "slurm: sharded bench through slurm_bench.sh, merged summary exact"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_bench_test.sh $<TARGET_FILE:pushview> ${PROJECT_SOURCE_DIR})
-set_tests_properties("slurm: sharded bench through slurm_bench.sh, merged summary exact" PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+set_tests_properties("slurm: sharded bench through slurm_bench.sh, merged summary exact" PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 # The bench on mutated benchmark scenes (bad names, bad UTF-8, a push model of an unknown version, HTML in an id),
 # and killed with SIGKILL at several moments, then rerun into the same directory.
 add_test(NAME "bench: bad scenes are listed as failed, the rest scored"

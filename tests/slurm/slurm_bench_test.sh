@@ -4,10 +4,10 @@
 # proctrack/linuxproc, task/none; state, spool, pid and log files in a temp
 # dir) and stops again (scontrol shutdown, then by PID): the benchmark
 # scenes as 4 shards, merged by the dependent job; the merged summary must
-# equal the unsharded bench's exactly. The unsharded reference is
-# reports/baseline.json, which `pushview gate --tolerance 0` keeps equal to
-# an unsharded bench of benchmarks/scenes; with PUSHVIEW_SLURM_TEST_UNSHARDED=1
-# the test runs that unsharded bench itself and compares with it too.
+# equal the unsharded bench's exactly: the test runs that unsharded bench
+# itself (while the shards run) and also compares with reports/baseline.json
+# when the binary runs the baseline's completion estimator (a build without
+# LibTorch, such as scripts/sanitize.sh's, runs the ellipse instead).
 #   slurm_bench_test.sh PUSHVIEW_BIN REPO_DIR
 set -euo pipefail
 pushview="$(readlink -f "$1")"
@@ -92,11 +92,8 @@ array_job="$(awk '$1=="array_job"{print $2}' <<<"$jobs_out")"
 merge_job="$(awk '$1=="merge_job"{print $2}' <<<"$jobs_out")"
 [[ "$array_job" =~ ^[0-9]+$ && "$merge_job" =~ ^[0-9]+$ ]] || fail "no job ids printed"
 
-ref=""
-if [[ "${PUSHVIEW_SLURM_TEST_UNSHARDED:-0}" == 1 ]]; then
-  "$pushview" bench --scenes benchmarks/scenes --out "$tmp/unsharded" --no-report --quiet >/dev/null
-  ref="$tmp/unsharded/metrics.json"
-fi
+"$pushview" bench --scenes benchmarks/scenes --out "$tmp/unsharded" --no-report --quiet >/dev/null 2>&1 ||
+  fail "the unsharded bench failed"
 
 for _ in $(seq 600); do  # 60 s at most
   [[ -z "$(squeue -h -j "$array_job,$merge_job" 2>/dev/null)" ]] && break
@@ -107,13 +104,20 @@ done
 for i in 1 2 3 4; do [[ -f "$tmp/out/shards/$i/metrics.json" ]] || fail "shard $i wrote no metrics.json"; done
 [[ -f "$tmp/out/report.html" && -f "$tmp/out/metrics.csv" ]] || fail "the merge wrote no report.html or metrics.csv"
 
-$PY - "$tmp/out/metrics.json" reports/baseline.json $ref <<'PY'
+$PY - "$tmp/out/metrics.json" "$tmp/unsharded/metrics.json" reports/baseline.json <<'PY'
 import glob, json, sys
 merged = json.load(open(sys.argv[1]))
 expected = len(glob.glob("benchmarks/scenes/*/scene.json"))
 assert merged["scenes_total"] == expected, (merged["scenes_total"], expected)
 assert "shard" not in merged, "the merged metrics.json still has a shard record"
-for ref in sys.argv[2:]:
+refs = [sys.argv[2]]
+baseline = json.load(open(sys.argv[3]))
+if merged["estimators"][0]["name"] == baseline.get("completion"):
+    refs.append(sys.argv[3])
+else:
+    print(f"{sys.argv[3]} is for the {baseline.get('completion')} completion; this build ran "
+          f"{merged['estimators'][0]['name']}: compared with the unsharded run only")
+for ref in refs:
     want = json.load(open(ref))["summary"]
     got = merged["summary"]
     if got != want:
