@@ -63,13 +63,19 @@ TrialOutcome run_trial(ArmBackend& backend, const ArmModel& arm, const ArmConfig
   // robot base is where the mounted arm's base really is (camera frame).
   PipelineConfig pcfg = pipeline_cfg;
   if (cfg.robot_base_from_mount) pcfg.push.robot_base_m = arm.T_base_camera(q_now).inverse().translation();
-  o.frame_before = backend.observe();
-  log.frame("before", o.frame_before, now_s());
-  o.result_before = run_pipeline(o.frame_before, pcfg, completion);
-  log.result("before", o.frame_before, o.result_before, result_to_json(o.result_before, scene_id), now_s());
-  o.pipeline_before = to_string(o.result_before.status);
-  if (o.result_before.fruit) o.occlusion_before = o.result_before.fruit->occlusion_ratio;
-  o.visible_before = backend.true_visible_fraction();
+  // One observation and pipeline run, logged; the occlusion ratio stays 0
+  // when no fruit is found (the report shows the status too).
+  auto observe = [&](const char* phase, Frame& frame, PipelineResult& result, std::string& status,
+                     double& occlusion, std::optional<double>& visible) {
+    frame = backend.observe();
+    log.frame(phase, frame, now_s());
+    result = run_pipeline(frame, pcfg, completion);
+    log.result(phase, frame, result, result_to_json(result, scene_id), now_s());
+    status = to_string(result.status);
+    if (result.fruit) occlusion = result.fruit->occlusion_ratio;
+    visible = backend.true_visible_fraction();
+  };
+  observe("before", o.frame_before, o.result_before, o.pipeline_before, o.occlusion_before, o.visible_before);
   log.joint_state(q_now, JointVector::Zero(), now_s());
   if (!o.result_before.push) return done("no_push");
 
@@ -96,14 +102,7 @@ TrialOutcome run_trial(ArmBackend& backend, const ArmModel& arm, const ArmConfig
     o.reason = o.execution.abort_reason;
     return done("aborted");
   }
-  o.frame_after = backend.observe();
-  log.frame("after", o.frame_after, now_s());
-  o.result_after = run_pipeline(o.frame_after, pcfg, completion);
-  log.result("after", o.frame_after, o.result_after, result_to_json(o.result_after, scene_id), now_s());
-  o.pipeline_after = to_string(o.result_after.status);
-  // No fruit found after the push leaves the ratio at 0 (the report shows the status too).
-  if (o.result_after.fruit) o.occlusion_after = o.result_after.fruit->occlusion_ratio;
-  o.visible_after = backend.true_visible_fraction();
+  observe("after", o.frame_after, o.result_after, o.pipeline_after, o.occlusion_after, o.visible_after);
   o.ground_truth = o.visible_before && o.visible_after;
   const double vb = o.ground_truth ? *o.visible_before : 1.0 - o.occlusion_before;
   const double va = o.ground_truth ? *o.visible_after : 1.0 - o.occlusion_after;

@@ -12,28 +12,34 @@
 
 namespace pushview::arm_ros {
 
-sensor_msgs::Image to_image_msg(const cv::Mat& bgr, const std::string& frame, const ros::Time& stamp) {
+namespace {
+
+// An image message of `image`'s size with its header, encoding and row
+// step set and room for the pixels.
+sensor_msgs::Image image_msg_for(const cv::Mat& image, const char* encoding, int bytes_per_pixel,
+                                 const std::string& frame, const ros::Time& stamp) {
   sensor_msgs::Image m;
   m.header.stamp = stamp;
   m.header.frame_id = frame;
-  m.height = bgr.rows;
-  m.width = bgr.cols;
-  m.encoding = "bgr8";
-  m.step = bgr.cols * 3;
+  m.height = image.rows;
+  m.width = image.cols;
+  m.encoding = encoding;
+  m.step = image.cols * bytes_per_pixel;
   m.data.resize(size_t(m.step) * m.height);
+  return m;
+}
+
+}  // namespace
+
+sensor_msgs::Image to_image_msg(const cv::Mat& bgr, const std::string& frame, const ros::Time& stamp) {
+  sensor_msgs::Image m = image_msg_for(bgr, "bgr8", 3, frame, stamp);
   for (int r = 0; r < bgr.rows; ++r) std::memcpy(&m.data[size_t(r) * m.step], bgr.ptr(r), m.step);
   return m;
 }
 
 sensor_msgs::Image to_depth_msg(const cv::Mat& depth_m, const std::string& frame, const ros::Time& stamp) {
-  sensor_msgs::Image m;
-  m.header.stamp = stamp;
-  m.header.frame_id = frame;
-  m.height = depth_m.rows;
-  m.width = depth_m.cols;
-  m.encoding = "16UC1";  // millimetres, as the RealSense driver publishes aligned depth
-  m.step = depth_m.cols * 2;
-  m.data.resize(size_t(m.step) * m.height);
+  // millimetres, as the RealSense driver publishes aligned depth
+  sensor_msgs::Image m = image_msg_for(depth_m, "16UC1", 2, frame, stamp);
   for (int r = 0; r < depth_m.rows; ++r) {
     auto* out = reinterpret_cast<uint16_t*>(&m.data[size_t(r) * m.step]);
     const float* in = depth_m.ptr<float>(r);

@@ -84,4 +84,13 @@ Ptr<vtkActor> cloud_actor(const Frame& f, double max_points, double max_depth_m,
   return actor;
 }
 
+void reset_clipping_range(vtkRenderer* ren, vtkRenderer* over) {
+  double b0[6], b1[6];
+  ren->ComputeVisiblePropBounds(b0);
+  over->ComputeVisiblePropBounds(b1);
+  if (b1[0] <= b1[1])  // the overlay has visible props
+    for (int i = 0; i < 3; ++i) b0[2 * i] = std::min(b0[2 * i], b1[2 * i]), b0[2 * i + 1] = std::max(b0[2 * i + 1], b1[2 * i + 1]);
+  ren->ResetCameraClippingRange(b0);
+}
+
 }  // namespace pushview::render

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <vtkActor.h>
 #include <vtkAlgorithmOutput.h>
+#include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
 #include "pipeline/pipeline.hpp"  // Frame
@@ -28,5 +29,10 @@ vtkSmartPointer<vtkActor> tube_actor(const Eigen::Vector3d& p_cam_a, const Eigen
 vtkSmartPointer<vtkActor> cloud_actor(const Frame& f, double max_points,
                                       double max_depth_m = std::numeric_limits<double>::infinity(),
                                       Eigen::Vector3d* centroid = nullptr);
+
+// One clipping range for a view drawn in two layers (`over` on top of
+// `ren`, sharing its camera): the union of both layers' visible bounds, so
+// that neither clips the other's props.
+void reset_clipping_range(vtkRenderer* ren, vtkRenderer* over);
 
 }  // namespace pushview::render

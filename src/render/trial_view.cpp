@@ -59,12 +59,7 @@ cv::Mat render_trial_view(const TrialViewInput& in, int width, int height) {
   cam->Azimuth(35);
   cam->Elevation(25);
   cam->OrthogonalizeViewUp();
-  double b0[6], b1[6];
-  ren->ComputeVisiblePropBounds(b0);
-  over->ComputeVisiblePropBounds(b1);
-  if (b1[0] <= b1[1])
-    for (int i = 0; i < 3; ++i) b0[2 * i] = std::min(b0[2 * i], b1[2 * i]), b0[2 * i + 1] = std::max(b0[2 * i + 1], b1[2 * i + 1]);
-  ren->ResetCameraClippingRange(b0);
+  reset_clipping_range(ren, over);
   win->render();
   return win->read_bgr();
 }

@@ -13,14 +13,28 @@
 using namespace pushview;
 using namespace pushview::arm;
 
-TEST_CASE("a sim trial on a committed scene raises the target's visible fraction", "[arm]") {
-  const Scene scene = load_scene(std::string(PUSHVIEW_SCENES_DIR) + "/apple_dusk_01", true);
+namespace {
+
+// The simulated LWR on the committed scene whose target it can reach.
+struct SimTrial {
+  Scene scene = load_scene(std::string(PUSHVIEW_SCENES_DIR) + "/apple_dusk_01", true);
   ArmConfig cfg;
-  ArmModel arm(cfg);
-  SimArm backend(scene, arm, cfg);
+  ArmModel arm{cfg};
+  SimArm backend{scene, arm, cfg};
   EllipseCompletion ellipse;
   NullLog log;
-  const TrialOutcome o = run_trial(backend, arm, cfg, PipelineConfig{}, ellipse, log, scene.id, false);
+  TrialOutcome run(bool dry_run) {
+    return run_trial(backend, arm, cfg, PipelineConfig{}, ellipse, log, scene.id, dry_run);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("a sim trial on a committed scene raises the target's visible fraction", "[arm]") {
+  SimTrial t;
+  const Scene& scene = t.scene;
+  SimArm& backend = t.backend;
+  const TrialOutcome o = t.run(false);
   INFO(o.status << " " << o.reason);
   REQUIRE(o.plan.ok());
   REQUIRE(o.execution.completed);
@@ -37,17 +51,12 @@ TEST_CASE("a sim trial on a committed scene raises the target's visible fraction
 }
 
 TEST_CASE("a dry run plans and moves nothing", "[arm]") {
-  const Scene scene = load_scene(std::string(PUSHVIEW_SCENES_DIR) + "/apple_dusk_01", true);
-  ArmConfig cfg;
-  ArmModel arm(cfg);
-  SimArm backend(scene, arm, cfg);
-  EllipseCompletion ellipse;
-  NullLog log;
-  const TrialOutcome o = run_trial(backend, arm, cfg, PipelineConfig{}, ellipse, log, scene.id, true);
+  SimTrial t;
+  const TrialOutcome o = t.run(true);
   CHECK(o.status == "dry_run");
   CHECK(o.plan.ok());
   CHECK(o.execution.samples.empty());
-  CHECK((backend.joints() - cfg.q_observe).norm() == 0.0);
+  CHECK((t.backend.joints() - t.cfg.q_observe).norm() == 0.0);
 }
 
 TEST_CASE("the arm config reads its keys and rejects unknown or bad ones", "[arm]") {
