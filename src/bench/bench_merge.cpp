@@ -30,6 +30,23 @@ struct Shard {
   std::vector<SceneScore> scenes;
 };
 
+// The header fields the merge copies into its own metrics.json and report
+// (docs/format.md, "metrics.json"): each absent or of its documented type,
+// so a hand-edited shard is named rather than a json::type_error later.
+void check_head_types(const json& j, const std::string& file) {
+  const std::pair<const char*, json::value_t> fields[] = {{"config", json::value_t::object},
+                                                          {"time_split_s", json::value_t::object},
+                                                          {"scenes_dir", json::value_t::string},
+                                                          {"target", json::value_t::string}};
+  for (const auto& [key, type] : fields)
+    if (j.contains(key) && j[key].type() != type)
+      throw InputError(file, std::string("\"") + key + "\" is not " + (type == json::value_t::object ? "an object" : "a string"));
+  if (j.contains("jobs") && !j["jobs"].is_number_integer())
+    throw InputError(file, "\"jobs\" is not an integer");
+  if (j.contains("config") && j["config"].contains("completion") && !j["config"]["completion"].is_string())
+    throw InputError(file, "\"config.completion\" is not a string");
+}
+
 Shard read_shard(const std::string& dir) {
   Shard s;
   s.dir = dir;
@@ -47,6 +64,7 @@ Shard read_shard(const std::string& dir) {
   if (!j.contains("shard"))
     throw InputError(s.file, "not a shard's metrics.json (no \"shard\"; run `pushview bench --shard I/N`)");
   s.info = shard_from_json(j["shard"], s.file);
+  check_head_types(j, s.file);
   for (const auto& e : j["per_scene"]) {
     if (!e.is_object() || !e.contains("id") || !e["id"].is_string())
       throw InputError(s.file, "a \"per_scene\" entry has no string \"id\"");

@@ -188,7 +188,9 @@ void write_result_dir(const PipelineResult& r, const std::string& scene_id, cons
 PipelineResult read_result_dir(const std::string& dir, std::string* scene_id) {
   const std::string path = (fs::path(dir) / "result.json").string();
   json j = read_json_file(path);
-  if (!j.is_object() || j.value("format", "") != "pushview-result/1")
+  // Type checked before comparing: a non-string "format" is bad input, not a json::type_error.
+  if (!j.is_object() || !j.contains("format") || !j["format"].is_string() ||
+      j["format"].get<std::string>() != "pushview-result/1")
     throw InputError(path, "not a pushview-result/1 file (\"format\" missing or different)");
   PipelineResult r;
   try {

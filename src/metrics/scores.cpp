@@ -223,32 +223,46 @@ json scene_to_json(const SceneScore& s) {
 
 SceneScore scene_from_json(const json& j) {
   SceneScore s;
-  auto str = [&](const char* k) { return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : std::string(); };
-  auto num = [&](const json& o, const char* k) { return o.contains(k) && o[k].is_number() ? o[k].get<double>() : 0.0; };
+  // Typed lookups that fall back to the default on a missing or mistyped
+  // field: json::value throws type_error on a mistyped one, and these rows
+  // come from files other tools write (docs/format.md, "metrics.json").
+  if (!j.is_object()) return s;
+  auto text = [](const json& o, const char* k) {
+    return o.is_object() && o.contains(k) && o[k].is_string() ? o[k].get<std::string>() : std::string();
+  };
+  auto str = [&](const char* k) { return text(j, k); };
+  auto num = [](const json& o, const char* k) {
+    return o.is_object() && o.contains(k) && o[k].is_number() ? o[k].get<double>() : 0.0;
+  };
+  // Counts clamped before the cast: a double outside int's range is undefined behaviour.
+  auto count = [&](const json& o, const char* k) { return int(std::clamp(num(o, k), -1.0, 1e9)); };
+  auto flag = [](const json& o, const char* k) {
+    return o.is_object() && o.contains(k) && o[k].is_boolean() && o[k].get<bool>();
+  };
   s.id = str("id");
   s.error = str("error");
-  s.scored = j.value("scored", false);
+  s.scored = flag(j, "scored");
   s.fruit = str("fruit");
   s.lighting = str("lighting");
   s.visible_fraction = num(j, "visible_fraction");
   s.status = str("status");
   s.completion_iou = num(j, "completion_iou");
   s.hidden_iou = num(j, "hidden_iou");
-  s.target_hit = j.value("target_hit", false);
+  s.target_hit = flag(j, "target_hit");
   s.size_error = opt_from(j, "size_error");
   if (j.contains("lines") && j["lines"].is_object()) {
     const json& l = j["lines"];
-    s.lines.branches = int(num(l, "branches"));
-    s.lines.recalled = int(num(l, "recalled"));
-    s.lines.lines = int(num(l, "lines"));
-    s.lines.lines_matched = int(num(l, "matched"));
+    s.lines.branches = count(l, "branches");
+    s.lines.recalled = count(l, "recalled");
+    s.lines.lines = count(l, "lines");
+    s.lines.lines_matched = count(l, "matched");
   }
   if (auto p = opt_from(j, "push_plausibility")) {
     s.plausibility.applies = true;
     s.plausibility.plausible = *p > 0.5;
   }
   s.plausibility.reason = str("plausibility_reason");
-  s.plausibility.branch_id = int(j.contains("plausibility_branch") ? num(j, "plausibility_branch") : -1);
+  s.plausibility.branch_id = j.contains("plausibility_branch") ? count(j, "plausibility_branch") : -1;
   s.push_outcome = opt_from(j, "push_outcome");
   if (j.contains("push_sim") && j["push_sim"].is_object())
     s.push_sim = metrics::SimulatedPush{num(j["push_sim"], "before"), num(j["push_sim"], "after")};
@@ -258,10 +272,10 @@ SceneScore scene_from_json(const json& j) {
   if (j.contains("estimators") && j["estimators"].is_array())
     for (const auto& e : j["estimators"]) {
       EstimatorScore es;
-      es.name = e.value("name", "");
+      es.name = text(e, "name");
       es.completion_iou = num(e, "completion_iou");
       es.hidden_iou = num(e, "hidden_iou");
-      es.target_hit = e.value("target_hit", false);
+      es.target_hit = flag(e, "target_hit");
       es.size_error = opt_from(e, "size_error");
       es.completion_ms = opt_from(e, "completion_ms");
       es.total_ms = num(e, "total_ms");

@@ -167,6 +167,28 @@ TEST_CASE("merging the shards gives the unsharded metrics exactly", "[shard][mer
     m.shard_dirs[m.shard_dirs.size() - 1] = (other / "shard1").string();
     CHECK_THROWS_AS(merge_shards(m), InputError);
   }
+  SECTION("a shard header of the wrong type is named, not a json::type_error") {
+    const fs::path f = fs::path(mo.shard_dirs[0]) / "metrics.json";
+    const json good = read_json(f);
+    for (const auto& [key, bad] : std::vector<std::pair<std::string, json>>{
+             {"jobs", "two"}, {"config", 5}, {"time_split_s", 1.5}, {"target", false}}) {
+      INFO(key);
+      json j = good;
+      j[key] = bad;
+      std::ofstream(f) << j.dump();
+      try {
+        merge_shards(mo);
+        FAIL("merged a shard whose \"" << key << "\" is mistyped");
+      } catch (const InputError& e) {
+        CHECK(e.file() == f.string());
+        CHECK_THAT(e.problem(), Catch::Contains(key));
+      }
+    }
+    json j = good;
+    j["config"]["completion"] = 3;
+    std::ofstream(f) << j.dump();
+    CHECK_THROWS_WITH(merge_shards(mo), Catch::Contains("config.completion"));
+  }
   SECTION("an unsharded bench directory is not a shard") {
     MergeOptions m;
     m.shard_dirs = {(root / "whole").string()};

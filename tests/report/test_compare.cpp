@@ -112,3 +112,27 @@ TEST_CASE("compare two bench outputs", "[compare]") {
   CHECK(fs::exists(path));
   CHECK_THROWS_AS(read_bench_output((root / "missing").string()), InputError);
 }
+
+// A metrics.json row written by another tool may carry any JSON type in any
+// field (docs/format.md, "metrics.json"); scene_from_json keeps the default
+// for a mistyped field instead of throwing json::type_error, and clamps
+// out-of-range counts instead of an undefined cast.
+TEST_CASE("a metrics.json row with mistyped fields reads as defaults", "[scores]") {
+  const auto row = nlohmann::json::parse(R"({"id": "x", "scored": 1, "target_hit": "yes", "completion_iou": "0.5",
+      "lines": {"branches": 1e300, "recalled": -1e300, "lines": null, "matched": [1]},
+      "plausibility_branch": 1e40, "estimators": [5, {"name": 3, "target_hit": 1, "total_ms": 2.5}]})");
+  SceneScore s;
+  REQUIRE_NOTHROW(s = scene_from_json(row));
+  CHECK(s.id == "x");
+  CHECK_FALSE(s.scored);
+  CHECK_FALSE(s.target_hit);
+  CHECK(s.completion_iou == 0.0);
+  CHECK(s.lines.branches == 1000000000);
+  CHECK(s.lines.recalled == -1);
+  CHECK(s.lines.lines == 0);
+  CHECK(s.plausibility.branch_id == 1000000000);
+  REQUIRE(s.estimators.size() == 2);
+  CHECK(s.estimators[1].name.empty());
+  CHECK(s.estimators[1].total_ms == 2.5);
+  CHECK_NOTHROW(scene_from_json(nlohmann::json::array()));
+}
