@@ -1,8 +1,9 @@
 // Implements `pushview bench` (bench.hpp): a TBB arena of `jobs` threads
 // loads, runs and scores the scenes and draws their 2D overlays; the calling
 // thread takes each finished scene from a queue and does the VTK work (push
-// simulation, 3D view), writes its report images to disk and keeps only its
-// score, then the charts and the output files are written
+// simulation, and the 3D view of the scenes with a report card: the sample
+// and the worst failures so far, worst_failures.hpp), writes their report
+// images to disk and keeps only the score, then the charts and the output files are written
 // (bench_files.hpp). At most a few scenes are in memory at once, so memory
 // stays flat in the number of scenes.
 #include "bench/bench.hpp"
@@ -22,6 +23,7 @@
 #include "bench/bench_scenes.hpp"
 #include "bench/orphaned_temp_files.hpp"
 #include "bench/progress.hpp"
+#include "bench/worst_failures.hpp"
 #include "core/input_error.hpp"
 #include "core/process_tuning.hpp"
 #include "dataset/atomic_write.hpp"
@@ -211,6 +213,8 @@ void process_scene(Work& w, const BenchOptions& opt, const std::vector<Estimator
   }
   w.write_s = seconds_since(t0);
 
+  // The overlay is cheap: drawn for every candidate card; the 3D view and
+  // the files wait until the scene is known to have a card (finish_scene).
   w.want_images = opt.report && (!failure_reason(w.score).empty() ||
                                  in_report_sample(w.score.id, dataset_scenes, opt.report_sample));
   if (w.want_images) {
@@ -225,9 +229,17 @@ void process_scene(Work& w, const BenchOptions& opt, const std::vector<Estimator
   }
 }
 
+// Removes a scene's report images (an evicted card, or an earlier run's).
+void remove_scene_images(const std::string& id, const BenchOptions& opt) {
+  const fs::path dir = fs::path(opt.out_dir) / id;
+  std::error_code ec;
+  for (const char* name : {kOverlayFile, kView3dFile, kImageNoteFile}) fs::remove(dir / name, ec);
+}
+
 // The scene's report images, written beside its result (read back by the report).
 void write_scene_images(Work& w, const BenchOptions& opt) {
   const fs::path dir = fs::path(opt.out_dir) / w.score.id;
+  remove_scene_images(w.score.id, opt);  // none left from an earlier run into this directory
   std::error_code ec;
   fs::create_directories(dir, ec);
   try {
@@ -251,9 +263,23 @@ void make_text_valid(SceneScore& s) {
   for (auto& [k, v] : s.timings_ms) k = utf8_or_escaped(k);
 }
 
+// Whether the finished scene gets a card in the report: the sample, and the
+// failures while they are among the worst `report_failure_cards` so far.
+bool takes_card(const SceneScore& s, const BenchOptions& opt, int dataset_scenes, WorstFailures& worst) {
+  if (!opt.report) return false;
+  const bool sample = in_report_sample(s.id, dataset_scenes, opt.report_sample);
+  double badness = 0;
+  if (failure_reason(s, &badness).empty()) return sample;
+  const WorstFailures::Offer o = worst.offer(badness, s.id);
+  if (o.evicted && !in_report_sample(*o.evicted, dataset_scenes, opt.report_sample))
+    remove_scene_images(*o.evicted, opt);
+  return sample || o.kept;
+}
+
 // The calling thread's part of one scene (VTK: push simulation, 3D view),
 // then everything but the score is freed.
-void finish_scene(Work& w, const BenchOptions& opt, const metrics::PushSimulator& sim, BenchTimes& times) {
+void finish_scene(Work& w, const BenchOptions& opt, const metrics::PushSimulator& sim, int dataset_scenes,
+                  WorstFailures& worst, BenchTimes& times) {
   if (w.scene && w.score.scored && w.score.error.empty()) {
     auto t0 = Clock::now();
     try {
@@ -266,7 +292,11 @@ void finish_scene(Work& w, const BenchOptions& opt, const metrics::PushSimulator
     }
     times.push_sim += seconds_since(t0);
   }
-  if (w.want_images && w.frame && w.ran) {
+  // A failed scene is listed with its reason and left out of the summary.
+  if (!w.score.error.empty()) w.score.scored = false;
+  make_text_valid(w.score);
+  const bool card = w.want_images && takes_card(w.score, opt, dataset_scenes, worst);
+  if (card && w.frame && w.ran) {
     auto t0 = Clock::now();
     try {
       w.images.view3d_jpg = render_view3d_jpeg(*w.frame, w.result, w.scene->branches);
@@ -275,10 +305,7 @@ void finish_scene(Work& w, const BenchOptions& opt, const metrics::PushSimulator
     }
     times.view3d += seconds_since(t0);
   }
-  // A failed scene is listed with its reason and left out of the summary.
-  if (!w.score.error.empty()) w.score.scored = false;
-  make_text_valid(w.score);
-  if (w.want_images && w.scene) write_scene_images(w, opt);
+  if (card && w.scene) write_scene_images(w, opt);
   w.scene.reset();
   w.frame.reset();
   w.result = PipelineResult{};
@@ -322,6 +349,7 @@ void run_scenes(std::vector<Work>& work, const BenchOptions& opt, const std::vec
   std::exception_ptr worker_error;
   Progress progress("bench", int(work.size()), opt.progress);
   size_t finished = 0;
+  WorstFailures worst(opt.report_failure_cards);
 
   const auto t_par = Clock::now();
   std::thread worker([&] {
@@ -356,7 +384,7 @@ void run_scenes(std::vector<Work>& work, const BenchOptions& opt, const std::vec
       i = ready.front();
       ready.pop_front();
     }
-    finish_scene(work[i], opt, push_sim, times);
+    finish_scene(work[i], opt, push_sim, dataset_scenes, worst, times);
     if (++finished % kTrimEveryScenes == 0) release_free_heap_pages();
     {
       std::lock_guard<std::mutex> lock(mu);

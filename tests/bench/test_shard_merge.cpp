@@ -127,6 +127,12 @@ TEST_CASE("merging the shards gives the unsharded metrics exactly", "[shard][mer
   CHECK(count(html_whole, "<div class=\"scene") < 10);  // not every scene has a card
   CHECK(count(html_merged, "data:image/jpeg;base64,") == count(html_whole, "data:image/jpeg;base64,"));
   CHECK(count(html_merged, "data:image/jpeg;base64,") > 0);
+  // Image files only for the scenes with a card (the worst failures are
+  // kept as the scenes finish; evicted ones lose their files).
+  size_t overlays = 0;
+  for (const auto& e : fs::directory_iterator(root / "whole")) overlays += fs::exists(e.path() / "report_overlay.jpg");
+  CHECK(overlays > 0);
+  CHECK(overlays <= count(html_whole, "<div class=\"scene"));
   // metrics.csv: the same rows, minus the timing column.
   auto rows = [](const std::string& csv) {
     std::vector<std::string> out;
