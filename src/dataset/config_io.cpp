@@ -26,7 +26,10 @@ template <class F> void visit(FruitShapeConfig& c, F&& f) {
   f("reject_non_spheres", c.reject_non_spheres); f("min_support_disc", c.min_support_disc);
   f("min_points", c.min_points); f("sphere_radius_lo", c.sphere_radius_lo);
   f("sphere_radius_hi", c.sphere_radius_hi); f("max_rms_radii", c.max_rms_radii);
+  f("rms_noise_per_m2", c.rms_noise_per_m2); f("noisy_sphere_vs_plane", c.noisy_sphere_vs_plane);
+  f("noisy_min_bulge_radii", c.noisy_min_bulge_radii);
   f("min_solidity", c.min_solidity); f("sphere_seeds", c.sphere_seeds);
+  f("hue_modes", c.hue_modes); f("hue_mode_valley", c.hue_mode_valley); f("hue_modes_max", c.hue_modes_max);
   f("seed_ring_radii", c.seed_ring_radii); f("seed_min_ring_share", c.seed_min_ring_share);
   f("seed_min_surface_share", c.seed_min_surface_share);
   f("seed_bulge_lo", c.seed_bulge_lo); f("seed_bulge_hi", c.seed_bulge_hi); f("seed_disc_radii", c.seed_disc_radii);

@@ -78,7 +78,16 @@ struct FruitShapeConfig {
   int min_points = 40;             // and has this many depth readings (subsampled)
   double sphere_radius_lo = 0.5;   // fitted radius at least this times the smallest plausible radius
   double sphere_radius_hi = 1.8;   // and at most this times the largest
-  double max_rms_radii = 0.15;     // RMS distance to the sphere, in fitted radii
+  double max_rms_radii = 0.15;     // RMS distance to the sphere, in fitted radii;
+  // or, far away, within the depth noise at the fruit's depth (a stereo
+  // camera's grows with z^2: at 1.3 m a 3 cm radius is within the noise of
+  // 0.15 radii) when the sphere's RMS is at most noisy_sphere_vs_plane of the
+  // best plane's and its centre lies at least noisy_min_bulge_radii radii
+  // behind the visible part's median depth (a whole front half: 0.7; a
+  // noisy flat patch fits a small sphere centred on itself). 0: radii only.
+  double rms_noise_per_m2 = 0.004;
+  double noisy_sphere_vs_plane = 0.7;
+  double noisy_min_bulge_radii = 0.25;
   double min_solidity = 0.85;      // green candidates: area / convex hull area
   // Green and yellow candidates are found as spheres in the depth, not as
   // hue blobs (leaves share the hue and touch the fruit): a pixel of the
@@ -92,6 +101,13 @@ struct FruitShapeConfig {
   // the seed and less than a radius behind it. false: the hue blobs as the
   // ripe colours.
   bool sphere_seeds = true;
+  // Beside the sphere seeds, the blobs of the window's smaller hue modes (a
+  // fruit of its own hue among the leaves, whose mode is the window's main
+  // one): modes whose valleys fall below hue_mode_valley of their height, at
+  // most hue_modes_max. false: the seeds alone.
+  bool hue_modes = true;
+  double hue_mode_valley = 0.5;
+  int hue_modes_max = 2;
   double seed_ring_radii = 0.6;
   double seed_min_ring_share = 0.4;
   double seed_min_surface_share = 0.75;

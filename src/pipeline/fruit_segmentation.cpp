@@ -2,6 +2,7 @@
 #include "pipeline/fruit_segmentation.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <cmath>
 #include <vector>
 
@@ -63,9 +64,11 @@ OtsuSplit otsu_split(const double (&hist)[256]) {
   return out;
 }
 
-std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p, const FruitSegmentationConfig& cfg) {
-  // Histogram of hue over the pixels that are coloured enough to be fruit.
-  double hist[180] = {0};
+namespace {
+
+// Histogram of hue over the pixels coloured enough to be fruit of profile p.
+void hue_histogram(const cv::Mat& hsv, const FruitProfile& p, double (&hist)[180]) {
+  std::fill(std::begin(hist), std::end(hist), 0.0);
   const uchar smin = static_cast<uchar>(std::clamp(p.sat_min, 0.0, 255.0));
   const uchar vmin = static_cast<uchar>(std::clamp(p.val_min, 0.0, 255.0));
   for (int r = 0; r < hsv.rows; ++r) {
@@ -73,6 +76,15 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
     for (int c = 0; c < hsv.cols; ++c)
       if (row[c][1] >= smin && row[c][2] >= vmin) hist[row[c][0] % 180] += 1.0;
   }
+}
+
+}  // namespace
+
+std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p, const FruitSegmentationConfig& cfg) {
+  double hist[180];
+  hue_histogram(hsv, p, hist);
+  const uchar smin = static_cast<uchar>(std::clamp(p.sat_min, 0.0, 255.0));
+  const uchar vmin = static_cast<uchar>(std::clamp(p.val_min, 0.0, 255.0));
   double smooth[180];
   for (int h = 0; h < 180; ++h) smooth[h] = (hist[wrap180(h - 1)] + 2 * hist[h] + hist[wrap180(h + 1)]) / 4.0;
   int peak = -1;
@@ -113,6 +125,58 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
   band.sat_min = std::max(p.sat_min, thr);
   band.val_min = p.val_min;
   return band;
+}
+
+std::vector<HueBand> secondary_hue_bands(const cv::Mat& hsv, const FruitProfile& p, const FruitSegmentationConfig& cfg) {
+  std::vector<HueBand> out;
+  if (p.hue_lo > p.hue_hi) return out;  // the green windows do not wrap through red
+  double hist[180];
+  hue_histogram(hsv, p, hist);
+  const int lo = static_cast<int>(std::ceil(p.hue_lo)), hi = static_cast<int>(std::floor(p.hue_hi));
+  std::vector<double> sm;  // [1 2 1]-smoothed, inside the window only
+  for (int h = lo; h <= hi; ++h)
+    sm.push_back((hist[wrap180(h - 1)] + 2 * hist[h % 180] + hist[wrap180(h + 1)]) / 4.0);
+  const int n = static_cast<int>(sm.size());
+  // Local maxima (plateaus count once), then the valley between neighbours.
+  std::vector<int> peaks;
+  for (int i = 0; i < n; ++i) {
+    const double left = i > 0 ? sm[size_t(i - 1)] : -1.0, right = i + 1 < n ? sm[size_t(i + 1)] : -1.0;
+    if (sm[size_t(i)] >= kMinHuePeakPixels && sm[size_t(i)] > left && sm[size_t(i)] >= right) peaks.push_back(i);
+  }
+  if (peaks.size() < 2) return out;
+  const int main_peak = *std::max_element(peaks.begin(), peaks.end(), [&](int a, int b) { return sm[size_t(a)] < sm[size_t(b)]; });
+  struct Mode {
+    int lo, hi;
+    double height;
+  };
+  std::vector<Mode> modes;
+  for (size_t k = 0; k < peaks.size(); ++k) {
+    const int pk = peaks[k];
+    if (pk == main_peak) continue;
+    // The catchment reaches the lowest bin towards each neighbouring peak.
+    auto valley = [&](int a, int b) {
+      int arg = a;
+      for (int i = a; i <= b; ++i)
+        if (sm[size_t(i)] < sm[size_t(arg)]) arg = i;
+      return arg;
+    };
+    const int left = k > 0 ? valley(peaks[k - 1], pk) : 0;
+    const int right = k + 1 < peaks.size() ? valley(pk, peaks[k + 1]) : n - 1;
+    // A mode of its own: both valleys well below it (else a bump on the
+    // leaves' slope).
+    const double edge = std::max(k > 0 ? sm[size_t(left)] : 0.0, k + 1 < peaks.size() ? sm[size_t(right)] : 0.0);
+    if (edge > cfg.shape.hue_mode_valley * sm[size_t(pk)]) continue;
+    modes.push_back({left, right, sm[size_t(pk)]});
+  }
+  std::sort(modes.begin(), modes.end(), [](const Mode& a, const Mode& b) { return a.height > b.height; });
+  for (const Mode& m : modes) {
+    if (static_cast<int>(out.size()) >= cfg.shape.hue_modes_max) break;
+    FruitProfile sub = p;
+    sub.hue_lo = lo + m.lo;
+    sub.hue_hi = lo + m.hi;
+    if (auto band = derive_hue_band(hsv, sub, cfg)) out.push_back(*band);
+  }
+  return out;
 }
 
 cv::Mat band_mask(const cv::Mat& hsv, const HueBand& band) {
@@ -204,6 +268,10 @@ double min_blob_area(const FruitProfile& p, double fx, double z, const FruitSegm
   return std::max(double(cfg.min_blob_area_px), cfg.min_blob_disc_fraction * 0.25 * CV_PI * d_px * d_px);
 }
 
+std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band, const cv::Mat& hsv, const cv::Mat& depth_m,
+                                       const cv::Mat& valid, double fx, int scale, FruitType t,
+                                       const FruitProfile& prof, bool green, const FruitSegmentationConfig& cfg);
+
 // Blob search on one profile at reduced resolution: band, opening, pieces,
 // merging of the pieces one occluder cut apart. Returns every fruit found.
 std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Mat& valid,
@@ -248,8 +316,24 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
       cand.score = area * a2s * std::exp(-0.5 * rr * rr / (sigma_s * sigma_s));
       found.push_back(std::move(cand));
     }
+    // A fruit of its own hue among the leaves (a yellow-green lemon, a
+    // golden apple) is a smaller mode of the window's histogram: its blobs
+    // too, found as the ripe colours' are (fruit.shape.hue_modes).
+    if (cfg.shape.hue_modes)
+      for (const HueBand& mode : secondary_hue_bands(hsv, prof, cfg))
+        for (auto& c : blob_candidates(band_mask(hsv, mode), mode, hsv, depth_m, valid, fx, scale, t, prof, true, cfg))
+          found.push_back(std::move(c));
     return found;
   }
+  return blob_candidates(mask, *band, hsv, depth_m, valid, fx, scale, t, prof, green, cfg);
+}
+
+// The blob path of candidates_for on one band's mask.
+std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, const cv::Mat& hsv, const cv::Mat& depth_m,
+                                       const cv::Mat& valid, double fx, int scale, FruitType t,
+                                       const FruitProfile& prof, bool green, const FruitSegmentationConfig& cfg) {
+  std::vector<Candidate> found;
+  const std::optional<HueBand> band = band_in;
   // Leaves share a green fruit's hue: cut the mask where the depth steps,
   // so that a fruit in front of leaves is a blob of its own.
   if (green) mask.setTo(0, depth_edge_mask(mask, depth_m, cfg.split.depth_edge_radii * 0.5 * prof.diameter_m, cfg.split.depth_noise_per_m2));

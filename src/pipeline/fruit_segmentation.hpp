@@ -51,6 +51,13 @@ struct OtsuSplit {
 };
 OtsuSplit otsu_split(const double (&hist)[256]);
 
+// The hue bands of the smaller modes of a (non-wrapping) window's hue
+// histogram, beside its main peak: each mode whose valleys towards its
+// neighbouring peaks fall below shape.hue_mode_valley of its height, at most
+// shape.hue_modes_max, largest first, each band as derive_hue_band makes it
+// within the mode's catchment. Empty when the window has one mode.
+std::vector<HueBand> secondary_hue_bands(const cv::Mat& hsv, const FruitProfile& p, const FruitSegmentationConfig& cfg);
+
 // Binary mask of the pixels inside a band (CV_8UC1, 0/255).
 cv::Mat band_mask(const cv::Mat& hsv, const HueBand& band);
 

@@ -78,6 +78,16 @@ SphereFit fit_depth_sphere(const cv::Mat& mask, const cv::Mat& depth_m, const cv
     ss += d * d;
   }
   fit.rms_m = std::sqrt(ss / double(inliers.size()));
+  // The best plane through the same points (smallest principal variance):
+  // under heavy depth noise a sphere fits anything, and only a sphere that
+  // explains much more than a plane shows a fruit's bulge.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : inliers) mean += p;
+  mean /= double(inliers.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : inliers) cov += (p - mean) * (p - mean).transpose();
+  cov /= double(inliers.size());
+  fit.plane_rms_m = std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(0)));
   fit.points = static_cast<int>(inliers.size());
   fit.valid = inliers.size() >= 0.5 * pts.size();  // most of the part must be that sphere
   return fit;
@@ -110,7 +120,10 @@ ShapeEvidence fruit_shape_evidence(const cv::Mat& mask, const cv::Mat& depth_m, 
   const double r_lo = cfg.sphere_radius_lo * 0.5 * profile.min_diameter_m;
   const double r_hi = cfg.sphere_radius_hi * 0.5 * profile.max_diameter_m;
   ev.sphere = ev.fit.center_m.z() > z_median && ev.fit.radius_m >= r_lo && ev.fit.radius_m <= r_hi &&
-              ev.fit.rms_m <= cfg.max_rms_radii * ev.fit.radius_m;
+              (ev.fit.rms_m <= cfg.max_rms_radii * ev.fit.radius_m ||
+               (ev.fit.rms_m <= cfg.rms_noise_per_m2 * z_median * z_median &&
+                ev.fit.rms_m <= cfg.noisy_sphere_vs_plane * ev.fit.plane_rms_m &&
+                ev.fit.center_m.z() - z_median >= cfg.noisy_min_bulge_radii * ev.fit.radius_m));
   ev.not_round = ev.fit.center_m.z() <= z_median || ev.fit.radius_m > r_hi;
   return ev;
 }

@@ -20,6 +20,7 @@ struct SphereFit {
   bool valid = false;    // enough points for a fit
   double radius_m = 0;   // fitted sphere radius
   double rms_m = 0;      // RMS distance of the points to the sphere
+  double plane_rms_m = 0;  // RMS distance of the same points to their best plane
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
   int points = 0;
 };
