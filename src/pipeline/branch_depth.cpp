@@ -19,8 +19,6 @@ cv::Mat depth_ridges(const cv::Mat& depth_raw_m, const Intrinsics& K, double max
   const double f = 0.5 * (K.fx + K.fy);
   const float zmax = static_cast<float>(max_depth_m);
   const double offsets_m[2] = {cfg.offset_near_m, cfg.offset_far_m};
-  // Four directions: horizontal, vertical and the two diagonals (unit length).
-  const double dirs[4][2] = {{1, 0}, {0, 1}, {M_SQRT1_2, M_SQRT1_2}, {M_SQRT1_2, -M_SQRT1_2}};
   const int rows = depth_m.rows, cols = depth_m.cols;
   // A side is "behind" when deeper by the margin, or (holes_are_far) without
   // a reading; a side outside the image is unknown and fails.
@@ -41,9 +39,13 @@ cv::Mat depth_ridges(const cv::Mat& depth_raw_m, const Intrinsics& K, double max
       for (int s = 0; s < 2 && !ridge; ++s) {
         if (offsets_m[s] <= 0) continue;
         const double d_px = std::max(1.5, offsets_m[s] * f / zc);
+        // Four directions of unit length: horizontal, vertical and the two
+        // diagonals, as (column, row) steps; two roundings serve all four
+        // (lround is odd: lround(-x) = -lround(x)).
+        const int a = static_cast<int>(std::lround(d_px)), b = static_cast<int>(std::lround(d_px * M_SQRT1_2));
+        const int steps[4][2] = {{a, 0}, {0, a}, {b, b}, {b, -b}};
         for (int k = 0; k < 4 && !ridge; ++k) {
-          const int dc = static_cast<int>(std::lround(d_px * dirs[k][0]));
-          const int dr = static_cast<int>(std::lround(d_px * dirs[k][1]));
+          const int dc = steps[k][0], dr = steps[k][1];
           ridge = behind(r + dr, c + dc, zc, margin) && behind(r - dr, c - dc, zc, margin);
         }
       }
