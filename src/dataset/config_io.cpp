@@ -122,6 +122,7 @@ template <class F> void visit(PushConfig& c, F&& f) {
 template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("occluded_first", c.occluded_first); f("occluded_weight", c.occluded_weight);
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("border_weight", c.border_weight);
+  f("centre_window_share", c.centre_window_share);
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse); f("occluder", c.occluder);

@@ -381,6 +381,12 @@ struct TargetChoiceConfig {
   double occluded_weight = 2.0;         // score factor of a candidate the completion finds occluded
   double centrality_sigma_diagonal = 0.2;  // centrality of the completed centre, share of the diagonal
   double border_weight = 0.25;          // score factor of a candidate whose completion reaches the image border
+  // The camera is aimed at the fruit of interest: without a requested
+  // target, the central window of this share of the image's width and
+  // height is searched again with its own histograms (a frame-wide
+  // histogram can be dominated by other fruit or the background), and its
+  // fruits join the frame's. 0: the frame-wide search only.
+  double centre_window_share = 0.5;
 };
 
 struct PipelineConfig {

@@ -633,6 +633,14 @@ std::vector<FruitBlob> segment_fruit_near(const cv::Mat& hsv, const cv::Mat& dep
   const int half = static_cast<int>(std::ceil(0.5 * cfg.request_window_diameters * d_max * K.fx / *z));
   const cv::Rect win = cv::Rect(p.x - half, p.y - half, 2 * half + 1, 2 * half + 1) & img;
   if (win.width < 8 || win.height < 8) return segment_fruit_candidates(hsv, depth_m, K, cfg, type, max_candidates);
+  return segment_fruit_in_window(hsv, depth_m, K, cfg, type, win, max_candidates);
+}
+
+std::vector<FruitBlob> segment_fruit_in_window(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                               const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
+                                               const cv::Rect& window, int max_candidates) {
+  const cv::Rect win = window & cv::Rect(0, 0, hsv.cols, hsv.rows);
+  if (win.width < 8 || win.height < 8) return {};
   Intrinsics Kw = K;
   Kw.cx -= win.x, Kw.cy -= win.y, Kw.width = win.width, Kw.height = win.height;
   std::vector<FruitBlob> local =

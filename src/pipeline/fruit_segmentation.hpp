@@ -77,6 +77,13 @@ std::vector<FruitBlob> segment_fruit_near(const cv::Mat& hsv, const cv::Mat& dep
                                           const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
                                           const cv::Point2d& px, int max_candidates);
 
+// The same search on the pixels of `window` only (clipped to the image;
+// histograms of the window), the masks in full-image coordinates; none
+// when the clipped window is under 8 pixels wide or high.
+std::vector<FruitBlob> segment_fruit_in_window(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                               const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
+                                               const cv::Rect& window, int max_candidates);
+
 // The best-ranked candidate only.
 std::optional<FruitBlob> segment_target_fruit(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
                                               const FruitSegmentationConfig& cfg,

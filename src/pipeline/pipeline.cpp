@@ -195,6 +195,22 @@ const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, cons
   return nearest;
 }
 
+// The central window's fruits (target.centre_window_share) that no
+// frame-wide candidate already covers by half of the smaller mask.
+void add_centre_window_fruits(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
+                              const PipelineConfig& cfg, std::optional<FruitType> type, int max_candidates) {
+  const double share = cfg.target.centre_window_share;
+  if (!(share > 0)) return;
+  const cv::Size win_size(static_cast<int>(std::lround(share * f.bgr.cols)), static_cast<int>(std::lround(share * f.bgr.rows)));
+  const cv::Rect win((f.bgr.cols - win_size.width) / 2, (f.bgr.rows - win_size.height) / 2, win_size.width, win_size.height);
+  for (FruitBlob& b : segment_fruit_in_window(hsv, f.depth_m, f.K, cfg.fruit, type, win, max_candidates)) {
+    bool covered = false;
+    for (const FruitBlob& c : candidates)
+      covered = covered || cv::countNonZero(b.mask(b.bbox) & c.mask(b.bbox)) > 0.5 * std::min(b.area_px, c.area_px);
+    if (!covered && static_cast<int>(candidates.size()) < kMaxRequestCandidates) candidates.push_back(std::move(b));
+  }
+}
+
 }  // namespace
 
 PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const CompletionEstimator& completion) {
@@ -216,6 +232,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   // pixel, the fruits of a window around it, whose histograms are the
   // fruit's there (fruit.request_window_diameters).
   std::vector<FruitBlob> candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, cfg.fruit, type, max_candidates);
+  if (!cfg.target_px) add_centre_window_fruits(candidates, hsv, f, cfg, type, max_candidates);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob =
