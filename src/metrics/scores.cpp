@@ -167,8 +167,9 @@ EstimatorSummary summarize_estimator(const std::vector<SceneScore>& scenes, cons
 namespace {
 
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+// A number field, or nullopt when it is missing, mistyped or `j` is no object.
 std::optional<double> opt_from(const json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return std::nullopt;
   return j[key].get<double>();
 }
 
@@ -231,9 +232,7 @@ SceneScore scene_from_json(const json& j) {
     return o.is_object() && o.contains(k) && o[k].is_string() ? o[k].get<std::string>() : std::string();
   };
   auto str = [&](const char* k) { return text(j, k); };
-  auto num = [](const json& o, const char* k) {
-    return o.is_object() && o.contains(k) && o[k].is_number() ? o[k].get<double>() : 0.0;
-  };
+  auto num = [](const json& o, const char* k) { return opt_from(o, k).value_or(0.0); };
   // Counts clamped before the cast: a double outside int's range is undefined behaviour.
   auto count = [&](const json& o, const char* k) { return int(std::clamp(num(o, k), -1.0, 1e9)); };
   auto flag = [](const json& o, const char* k) {

@@ -149,17 +149,17 @@ std::vector<HueBand> secondary_hue_bands(const cv::Mat& hsv, const FruitProfile&
     int lo, hi;
     double height;
   };
+  // The lowest bin between two peaks: a mode's catchment reaches it.
+  auto valley = [&](int a, int b) {
+    int arg = a;
+    for (int i = a; i <= b; ++i)
+      if (sm[size_t(i)] < sm[size_t(arg)]) arg = i;
+    return arg;
+  };
   std::vector<Mode> modes;
   for (size_t k = 0; k < peaks.size(); ++k) {
     const int pk = peaks[k];
     if (pk == main_peak) continue;
-    // The catchment reaches the lowest bin towards each neighbouring peak.
-    auto valley = [&](int a, int b) {
-      int arg = a;
-      for (int i = a; i <= b; ++i)
-        if (sm[size_t(i)] < sm[size_t(arg)]) arg = i;
-      return arg;
-    };
     const int left = k > 0 ? valley(peaks[k - 1], pk) : 0;
     const int right = k + 1 < peaks.size() ? valley(pk, peaks[k + 1]) : n - 1;
     // A mode of its own: both valleys well below it (else a bump on the

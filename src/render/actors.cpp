@@ -21,15 +21,29 @@ template <class T>
 using Ptr = vtkSmartPointer<T>;
 using Eigen::Vector3d;
 
-Ptr<vtkActor> solid_actor(vtkAlgorithmOutput* port, const double rgb[3], double opacity) {
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputConnection(port);
+namespace {
+
+Ptr<vtkActor> actor_of(vtkPolyDataMapper* mapper, const double rgb[3], double opacity) {
   mapper->ScalarVisibilityOff();
   auto actor = Ptr<vtkActor>::New();
   actor->SetMapper(mapper);
   actor->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
   actor->GetProperty()->SetOpacity(opacity);
   return actor;
+}
+
+}  // namespace
+
+Ptr<vtkActor> solid_actor(vtkAlgorithmOutput* port, const double rgb[3], double opacity) {
+  auto mapper = Ptr<vtkPolyDataMapper>::New();
+  mapper->SetInputConnection(port);
+  return actor_of(mapper, rgb, opacity);
+}
+
+Ptr<vtkActor> solid_actor(vtkPolyData* poly, const double rgb[3], double opacity) {
+  auto mapper = Ptr<vtkPolyDataMapper>::New();
+  mapper->SetInputData(poly);
+  return actor_of(mapper, rgb, opacity);
 }
 
 Ptr<vtkActor> tube_actor(const Vector3d& p_cam_a, const Vector3d& p_cam_b, double radius_m, const double rgb[3],

@@ -13,10 +13,14 @@
 
 #include "pipeline/pipeline.hpp"  // Frame
 
+class vtkPolyData;
+
 namespace pushview::render {
 
 // An unlit-scalar actor of `port`'s output in one colour.
 vtkSmartPointer<vtkActor> solid_actor(vtkAlgorithmOutput* port, const double rgb[3], double opacity = 1.0);
+// The same for a poly data set built in place.
+vtkSmartPointer<vtkActor> solid_actor(vtkPolyData* poly, const double rgb[3], double opacity = 1.0);
 
 // A tube from p_cam_a to p_cam_b.
 vtkSmartPointer<vtkActor> tube_actor(const Eigen::Vector3d& p_cam_a, const Eigen::Vector3d& p_cam_b, double radius_m,

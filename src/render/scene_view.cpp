@@ -69,13 +69,7 @@ Ptr<vtkActor> frustum_actor(const FruitEstimate& fruit) {
   auto poly = Ptr<vtkPolyData>::New();
   poly->SetPoints(points);
   poly->SetPolys(tris);
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputData(poly);
-  mapper->ScalarVisibilityOff();
-  auto actor = Ptr<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(kFrustum[0], kFrustum[1], kFrustum[2]);
-  actor->GetProperty()->SetOpacity(0.22);
+  auto actor = solid_actor(poly, kFrustum, 0.22);
   actor->GetProperty()->LightingOff();
   actor->GetProperty()->BackfaceCullingOff();
   return actor;
@@ -99,11 +93,8 @@ Ptr<vtkActor> camera_glyph(const Intrinsics& K) {
   auto poly = Ptr<vtkPolyData>::New();
   poly->SetPoints(points);
   poly->SetLines(lines);
-  auto mapper = Ptr<vtkPolyDataMapper>::New();
-  mapper->SetInputData(poly);
-  auto actor = Ptr<vtkActor>::New();
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetColor(1, 1, 1);
+  const double white[3] = {1, 1, 1};
+  auto actor = solid_actor(poly, white);
   actor->GetProperty()->SetLineWidth(2);
   actor->GetProperty()->LightingOff();
   return actor;

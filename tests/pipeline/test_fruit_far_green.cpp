@@ -25,21 +25,10 @@ namespace {
 const cv::Vec3b kRedApple{40, 35, 190};
 const cv::Vec3b kLeafHueGreen{60, 170, 110};  // OpenCV hue ~46: a leaf's and a green apple's
 
-Intrinsics camera(int w, int h, double f) {
-  Intrinsics K;
-  K.width = w, K.height = h, K.fx = K.fy = f, K.cx = 0.5 * (w - 1), K.cy = 0.5 * (h - 1);
-  return K;
-}
-
 // Stereo-like depth noise, sigma = 0.0026 z^2 (a D435 at 848 px), and holes
 // (zeros) in a band at the left edge.
 void add_stereo_noise(cv::Mat& z, std::mt19937& rng) {
-  std::normal_distribution<double> n01(0, 1);
-  for (int v = 0; v < z.rows; ++v)
-    for (int u = 0; u < z.cols; ++u) {
-      float& d = z.at<float>(v, u);
-      if (d > 0) d = static_cast<float>(d + 0.0026 * d * d * n01(rng));
-    }
+  add_depth_noise(z, rng, 0.0026);
   z.colRange(0, z.cols / 20).setTo(0);
 }
 
@@ -57,7 +46,7 @@ int majority_id(const cv::Mat& mask, const cv::Mat& ids) {
 
 TEST_CASE("far touching apples under stereo depth noise split into one part per fruit", "[fruit][cluster][far]") {
   std::mt19937 rng(11);
-  for (const Intrinsics& K : {camera(640, 480, 615), camera(1920, 1080, 917)}) {
+  for (const Intrinsics& K : {centred_camera(640, 480, 615), centred_camera(1920, 1080, 917)}) {
     RayScene s;
     s.K = K;
     s.background_z = 2.6;
@@ -86,7 +75,7 @@ TEST_CASE("far touching apples under stereo depth noise split into one part per 
 
 TEST_CASE("a green apple of the leaves' hue is found as a sphere in the depth, the leaves are not", "[fruit][colour][green]") {
   std::mt19937 rng(3);
-  for (const Intrinsics& K : {camera(640, 480, 615), camera(1920, 1080, 917)}) {
+  for (const Intrinsics& K : {centred_camera(640, 480, 615), centred_camera(1920, 1080, 917)}) {
     RayScene s;
     s.K = K;
     s.background_z = 2.4;
@@ -123,7 +112,7 @@ TEST_CASE("a green apple of the leaves' hue is found as a sphere in the depth, t
 }
 
 TEST_CASE("a fruit-sized flat green disc facing the camera gives no sphere seed", "[fruit][colour][green]") {
-  const Intrinsics K = camera(640, 480, 615);
+  const Intrinsics K = centred_camera(640, 480, 615);
   RayScene s;
   s.K = K;
   s.background_z = 2.0;
@@ -141,7 +130,7 @@ TEST_CASE("a fruit-sized flat green disc facing the camera gives no sphere seed"
 
 TEST_CASE("a requested pixel missed frame-wide is found in a window around it; the window's masks are full-image",
           "[fruit][target]") {
-  const Intrinsics K = camera(640, 480, 615);
+  const Intrinsics K = centred_camera(640, 480, 615);
   RayScene s;
   s.K = K;
   s.background_z = 2.0;

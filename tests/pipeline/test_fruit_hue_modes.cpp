@@ -3,8 +3,6 @@
 // (secondary_hue_bands, FruitShapeConfig::hue_modes), and far away its
 // depth sphere is judged against the stereo noise at its depth
 // (FruitShapeConfig::rms_noise_per_m2), not against 0.15 radii alone.
-#include <random>
-
 #include <catch2/catch.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -19,12 +17,6 @@ namespace {
 
 const cv::Vec3b kYellowGreen{40, 180, 150};  // OpenCV hue ~36: an unripe lemon, a golden apple
 const cv::Vec3b kLeaf{60, 110, 70};          // hue ~54: the leaves', RayScene's background
-
-Intrinsics camera(int w, int h, double f) {
-  Intrinsics K;
-  K.width = w, K.height = h, K.fx = K.fy = f, K.cx = 0.5 * (w - 1), K.cy = 0.5 * (h - 1);
-  return K;
-}
 
 cv::Mat hsv_of(const cv::Mat& bgr) {
   cv::Mat hsv;
@@ -53,8 +45,7 @@ TEST_CASE("the smaller hue mode of the green window is a band of its own, the le
 
 TEST_CASE("a far yellow-green fruit among leaves under stereo depth noise is a candidate", "[fruit][colour][green][far]") {
   std::mt19937 rng(5);
-  std::normal_distribution<double> n01(0, 1);
-  for (const Intrinsics& K : {camera(640, 480, 615), camera(1920, 1080, 917)}) {
+  for (const Intrinsics& K : {centred_camera(640, 480, 615), centred_camera(1920, 1080, 917)}) {
     RayScene s;
     s.K = K;
     s.background_z = 2.6;
@@ -66,11 +57,7 @@ TEST_CASE("a far yellow-green fruit among leaves under stereo depth noise is a c
     Rendered rd = render(s);
     // Stereo-like noise, sigma = 0.0045 z^2: 10 mm at 1.5 m, well above 0.15
     // of the fruit's 34 mm radius.
-    for (int v = 0; v < rd.frame.depth_m.rows; ++v)
-      for (int u = 0; u < rd.frame.depth_m.cols; ++u) {
-        float& d = rd.frame.depth_m.at<float>(v, u);
-        if (d > 0) d = static_cast<float>(d + 0.0045 * d * d * n01(rng));
-      }
+    add_depth_noise(rd.frame.depth_m, rng, 0.0045);
     const cv::Mat hsv = hsv_of(rd.frame.bgr);
     auto fruit_candidates = [&](const FruitSegmentationConfig& fc) {
       int n = 0;

@@ -15,9 +15,7 @@ using namespace pushview::test;
 TEST_CASE("the aimed-at fruit of a hue the frame's other fruit outnumber is found in the central window", "[fruit][target]") {
   for (const cv::Size size : {cv::Size(640, 480), cv::Size(1280, 720)}) {
     RayScene s;
-    s.K.width = size.width, s.K.height = size.height;
-    s.K.fx = s.K.fy = 0.95 * size.width;
-    s.K.cx = 0.5 * (size.width - 1), s.K.cy = 0.5 * (size.height - 1);
+    s.K = centred_camera(size.width, size.height, 0.95 * size.width);
     s.background_z = 2.5;
     const cv::Vec3b deep_red{60, 20, 190};   // OpenCV hue ~175
     const cv::Vec3b orange_red{20, 75, 200};  // hue ~8: the same cultivar in other light

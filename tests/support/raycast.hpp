@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <Eigen/Core>
@@ -124,6 +125,23 @@ inline double max_endpoint_distance(const Segment3D& s, const Eigen::Vector3d& a
   const Eigen::Vector3d d = (b - a).normalized();
   auto dist = [&](const Eigen::Vector3d& p) { return (p - a - d * (p - a).dot(d)).norm(); };
   return std::max(dist(s.p0_m), dist(s.p1_m));
+}
+
+// A pinhole camera with its principal point at the image centre.
+inline Intrinsics centred_camera(int w, int h, double f) {
+  Intrinsics K;
+  K.width = w, K.height = h, K.fx = K.fy = f, K.cx = 0.5 * (w - 1), K.cy = 0.5 * (h - 1);
+  return K;
+}
+
+// Stereo-like depth noise on the valid readings: sigma = sigma_per_m2 z^2.
+inline void add_depth_noise(cv::Mat& depth_m, std::mt19937& rng, double sigma_per_m2) {
+  std::normal_distribution<double> n01(0, 1);
+  for (int v = 0; v < depth_m.rows; ++v)
+    for (int u = 0; u < depth_m.cols; ++u) {
+      float& d = depth_m.at<float>(v, u);
+      if (d > 0) d = static_cast<float>(d + sigma_per_m2 * d * d * n01(rng));
+    }
 }
 
 }  // namespace pushview::test
