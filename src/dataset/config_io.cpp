@@ -83,6 +83,7 @@ template <class F> void visit(BranchSegmentationConfig& c, F&& f) {
   f("sat_max", c.sat_max); f("val_min", c.val_min); f("val_max", c.val_max);
   f("leaf_hue_lo", c.leaf_hue_lo); f("leaf_hue_hi", c.leaf_hue_hi); f("leaf_sat_min", c.leaf_sat_min);
   f("max_depth_behind_fruit_m", c.max_depth_behind_fruit_m); f("open_kernel_px", c.open_kernel_px);
+  f("fruit_min_inscribed_diameters", c.fruit_min_inscribed_diameters);
 }
 template <class F> void visit(BranchDepthConfig& c, F&& f) {
   f("enabled", c.enabled); f("offset_near_m", c.offset_near_m); f("offset_far_m", c.offset_far_m);
@@ -99,7 +100,8 @@ template <class F> void visit(Hough2DConfig& c, F&& f) {
   f("reference_width_px", c.reference_width_px);
 }
 template <class F> void visit(Hough3DConfig& c, F&& f) {
-  f("d_pi_m", c.d_pi_m); f("extent_margin_px", c.extent_margin_px); f("cell_m", c.cell_m);
+  f("d_pi_m", c.d_pi_m); f("extent_margin_px", c.extent_margin_px);
+  f("extent_margin_m", c.extent_margin_m); f("cell_m", c.cell_m);
   f("threshold", c.threshold); f("min_length_m", c.min_length_m); f("max_gap_m", c.max_gap_m);
   f("point_stride", c.point_stride); f("merge_angle_rad", c.merge_angle_rad);
   f("merge_dist_m", c.merge_dist_m); f("offset_to_axis", c.offset_to_axis);
@@ -124,10 +126,16 @@ template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("border_weight", c.border_weight);
   f("centre_window_share", c.centre_window_share);
 }
+template <class F> void visit(LineSupportConfig& c, F&& f) {
+  f("enabled", c.enabled); f("sample_step_m", c.sample_step_m); f("offset_near_m", c.offset_near_m);
+  f("offset_far_m", c.offset_far_m); f("margin_m", c.margin_m); f("margin_per_m2", c.margin_per_m2);
+  f("on_line_m", c.on_line_m); f("min_share", c.min_share);
+}
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse); f("occluder", c.occluder);
   f("view_gradient", c.view_gradient); f("colour_constancy", c.colour_constancy);
-  f("branch", c.branch); f("branch_depth", c.branch_depth); f("hough2d", c.hough2d); f("hough3d", c.hough3d); f("ransac", c.ransac);
+  f("branch", c.branch); f("branch_depth", c.branch_depth); f("hough2d", c.hough2d); f("hough3d", c.hough3d);
+  f("line_support", c.line_support); f("ransac", c.ransac);
   f("line_decision", c.line_decision); f("push", c.push); f("target", c.target);
   f("always_detect_lines", c.always_detect_lines);
 }

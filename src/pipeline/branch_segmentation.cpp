@@ -42,6 +42,25 @@ cv::Mat segment_branches(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::M
   return out;
 }
 
+cv::Mat fruit_pixels_for_branches(const FruitBlob& target, const std::vector<FruitBlob>& candidates,
+                                  const Intrinsics& K, const FruitSegmentationConfig& fruit,
+                                  double min_inscribed_diameters) {
+  cv::Mat out = target.mask.clone();
+  for (const auto& c : candidates) {
+    if (min_inscribed_diameters > 0 && c.depth_median_m > 0) {
+      cv::Mat padded, dist;
+      cv::copyMakeBorder(c.mask(c.bbox), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+      cv::distanceTransform(padded, dist, cv::DIST_L2, 3);
+      double max_radius_px = 0;
+      cv::minMaxLoc(dist, nullptr, &max_radius_px);
+      const double expected_px = profile_for(fruit, c.type).diameter_m * K.fx / c.depth_median_m;
+      if (2 * max_radius_px < min_inscribed_diameters * expected_px) continue;  // thin: bark
+    }
+    out(c.bbox) |= c.mask(c.bbox);
+  }
+  return out;
+}
+
 cv::Mat branch_hsv(const cv::Mat& bgr, const cv::Mat& depth_m, double max_depth_m, const ColourConstancyConfig& colour) {
   cv::Mat in_range;
   if (colour.enabled) in_range = (depth_m > 0) & (depth_m < static_cast<float>(max_depth_m));

@@ -4,12 +4,24 @@
 // background), then the binary branch image.
 #pragma once
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "core/camera.hpp"
 #include "pipeline/config.hpp"
+#include "pipeline/fruit_segmentation.hpp"
 
 namespace pushview {
+
+// The pixels no branch may take (docs/method.md, "Fruit kept out of the
+// branch mask"): the target's, and those of every other candidate that is
+// fruit-shaped, its largest inscribed disc at least min_inscribed_diameters
+// of the fruit's expected diameter at its depth (0: every candidate). A thin
+// blob of fruit hue along a light-brown branch is bark.
+cv::Mat fruit_pixels_for_branches(const FruitBlob& target, const std::vector<FruitBlob>& candidates,
+                                  const Intrinsics& K, const FruitSegmentationConfig& fruit,
+                                  double min_inscribed_diameters);
 
 // hsv: CV_8UC3 (OpenCV ranges); depth_m: CV_32FC1; fruit_mask excluded
 // (may be empty). max_depth_m bounds the depth of branch pixels.

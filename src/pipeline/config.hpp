@@ -249,6 +249,13 @@ struct BranchSegmentationConfig {
   double leaf_hue_lo = 30, leaf_hue_hi = 95, leaf_sat_min = 60;  // green leaves are not branch
   double max_depth_behind_fruit_m = 0.6;  // ignore background beyond fruit depth + this
   int open_kernel_px = 3;
+  // Fruit candidates other than the target are kept out of the branch mask
+  // only when fruit-shaped (docs/method.md, "Fruit kept out of the branch
+  // mask"): their largest inscribed disc spans at least this share of the
+  // fruit's expected diameter at their depth. The orange and lemon windows
+  // hold light-brown bark, whose blobs along a branch are thin. 0: every
+  // candidate is kept out.
+  double fruit_min_inscribed_diameters = 0.4;
 };
 
 // Branch pixels from depth geometry beside the colour rule (branch_depth.hpp;
@@ -302,7 +309,11 @@ struct Hough2DConfig {
 // Algorithm 1: the 3D extension of the Hough transform.
 struct Hough3DConfig {
   double d_pi_m = 0.012;           // keep branch points within this of the plane Pi
-  double extent_margin_px = 10;    // and whose projection falls along the 2D segment
+  double extent_margin_px = 10;    // and whose projection falls along the 2D segment, this far beyond its ends,
+  // or, when > 0, this far in metres at each point's own depth (f / z; any
+  // camera, and a near branch split into short 2D pieces still reaches its
+  // neighbours' points); 0: extent_margin_px, the fixed pixel margin.
+  double extent_margin_m = 0.02;
   double cell_m = 0.005;           // the in-plane raster ("new 2D image") cell
   int threshold = 6;               // second Hough votes, in cells
   // Measured on the coverage metric: 0.03 let short pieces of background
@@ -321,6 +332,27 @@ struct Hough3DConfig {
   int max_raster_lines = 12;
   double refine_band_m = 0.01;     // points within max(2 cells, this) of a raster line are its own
   int min_refine_points = 4;       // fewer: no line is fitted
+};
+
+// The depth check of every 3D line, whichever estimator found it
+// (line_support.hpp; docs/method.md, "Lines that stand out"; not in the
+// paper): a branch stands in front of what is behind it, so along a line
+// found on a flat surface (a trunk, a wall, a leaf, a fruit) the depth on
+// both sides is not behind the line. A sample of the line (every
+// sample_step_m) stands out when, at a side offset (metric, at its depth)
+// of offset_near_m or offset_far_m, the depth on BOTH sides is deeper than
+// the line's by margin_m + margin_per_m2 z^2, or has no reading. Samples
+// hidden behind something nearer than the line (by on_line_m), or without
+// depth, tell nothing. A line is kept when at least min_share of the
+// samples that tell stand out. enabled = false keeps every line.
+struct LineSupportConfig {
+  bool enabled = true;
+  double sample_step_m = 0.01;
+  double offset_near_m = 0.02, offset_far_m = 0.03;
+  double margin_m = 0.02;
+  double margin_per_m2 = 0.005;
+  double on_line_m = 0.05;  // the depth at a sample within this of the line: the line is seen there
+  double min_share = 0.2;
 };
 
 // The RANSAC line baseline beside Algorithm 1 (src/pcl_lines/, "lines":
@@ -400,6 +432,7 @@ struct PipelineConfig {
   BranchDepthConfig branch_depth;
   Hough2DConfig hough2d;
   Hough3DConfig hough3d;
+  LineSupportConfig line_support;
   LineDecisionConfig line_decision;
   PushConfig push;
   RansacLinesConfig ransac;

@@ -118,6 +118,7 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
   if (len_px < 1) return out;
   const Eigen::Vector2f dir_px = (b_px - a_px) / len_px;
   const float margin_px = static_cast<float>(cfg.extent_margin_px);
+  const float margin_f_m = static_cast<float>(cfg.extent_margin_m * 0.5 * (K.fx + K.fy));  // margin_px = this / z
 
   // Line 6: the branch points near the plane and along the segment; line 7:
   // rotated onto z' = 0.
@@ -125,7 +126,8 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
   std::vector<Eigen::Vector2d> pts_plane;
   for (size_t i = 0; i < pts.p_cam.size(); ++i) {
     const float t_px = (pts.uv[i] - a_px).dot(dir_px);
-    if (t_px < -margin_px || t_px > len_px + margin_px) continue;
+    const float m_px = margin_f_m > 0 ? margin_f_m / static_cast<float>(pts.p_cam[i].z()) : margin_px;
+    if (t_px < -m_px || t_px > len_px + m_px) continue;
     if (std::abs(n_cam.dot(pts.p_cam[i])) >= cfg.d_pi_m) continue;
     pts_plane.push_back((R_plane_cam * pts.p_cam[i]).head<2>());
   }

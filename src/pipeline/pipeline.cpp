@@ -14,6 +14,7 @@
 #include "pipeline/hough2d.hpp"
 #include "pipeline/hough3d.hpp"
 #include "pipeline/line_decision.hpp"
+#include "pipeline/line_support.hpp"
 #include "pipeline/push_action.hpp"
 #include "pipeline/roi.hpp"
 #include "pipeline/view_frustum.hpp"
@@ -82,6 +83,8 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
   clock.lap("hough2d");
   r.lines = cfg.line_estimator ? cfg.line_estimator->detect(segs2d, branch, f.depth_m, f.K)
                                : detect_segments_3d(segs2d, branch, f.depth_m, f.K, cfg.hough3d);
+  // Lines found on a surface, not standing in front of it, are no branch.
+  r.lines = keep_lines_standing_out(r.lines, f.depth_m, f.K, cfg.line_support);
   clock.lap(cfg.line_estimator && cfg.line_estimator->name() != "hough3d" ? "lines_3d" : "hough3d");
 }
 
@@ -258,8 +261,8 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   // Sec. V-B, Algorithm 1: branch lines (also for an unoccluded fruit, so
   // that every frame reports the branches it sees).
   const double max_depth = z_c + cfg.branch.max_depth_behind_fruit_m;
-  cv::Mat fruit_pixels = blob->mask.clone();  // no fruit is a branch
-  for (const auto& c : candidates) fruit_pixels |= c.mask;
+  const cv::Mat fruit_pixels =  // no fruit is a branch
+      fruit_pixels_for_branches(*blob, candidates, f.K, cfg.fruit, cfg.branch.fruit_min_inscribed_diameters);
   if (fruit.occluded || cfg.always_detect_lines) detect_lines(r, hsv, f, fruit_pixels, max_depth, cfg, clock);
 
   // Sec. VI, Algorithm 2 and the push action.

@@ -1,0 +1,69 @@
+// The depth check of 3D branch lines (see line_support.hpp).
+#include "pipeline/line_support.hpp"
+
+#include <cmath>
+
+namespace pushview {
+namespace {
+
+// The depth at the pixel nearest (u, v); 0 outside the image.
+float depth_at(const cv::Mat& depth_m, double u, double v) {
+  const long iu = std::lround(u), iv = std::lround(v);
+  if (iu < 0 || iv < 0 || iu >= depth_m.cols || iv >= depth_m.rows) return 0.f;
+  return depth_m.at<float>(static_cast<int>(iv), static_cast<int>(iu));
+}
+
+// Both sides of image point uv, s_px along the unit normal n_img, lie behind
+// z_line by margin_m (or have no reading).
+bool both_sides_behind(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const Eigen::Vector2d& n_img, double s_px,
+                       double z_line, double margin_m) {
+  for (const double sign : {1.0, -1.0}) {
+    const Eigen::Vector2d q = uv + sign * s_px * n_img;
+    const float z = depth_at(depth_m, q.x(), q.y());
+    if (z > 0 && z <= z_line + margin_m) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const Intrinsics& K,
+                            const LineSupportConfig& cfg) {
+  const Eigen::Vector3d d_cam = line.p1_m - line.p0_m;
+  const double length_m = d_cam.norm();
+  if (!(length_m > 0) || line.p0_m.z() <= 0 || line.p1_m.z() <= 0) return -1;
+  const Eigen::Vector2d dir_img = project_px(K, line.p1_m) - project_px(K, line.p0_m);
+  if (dir_img.norm() < 1e-9) return -1;  // seen end-on: no sides to look at
+  const Eigen::Vector2d n_img = Eigen::Vector2d(-dir_img.y(), dir_img.x()).normalized();
+  const double f_px = 0.5 * (K.fx + K.fy);
+  const double step_m = cfg.sample_step_m > 0 ? cfg.sample_step_m : 0.01;
+  const int steps = static_cast<int>(std::floor(length_m / step_m));
+  int told = 0, out = 0;
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector3d p_cam = line.p0_m + (i * step_m / length_m) * d_cam;
+    const Eigen::Vector2d uv = project_px(K, p_cam);
+    const float z = depth_at(depth_m, uv.x(), uv.y());
+    if (!(z > 0) || z < p_cam.z() - cfg.on_line_m) continue;  // no reading, or hidden behind something nearer
+    ++told;
+    if (std::abs(z - p_cam.z()) > cfg.on_line_m) continue;  // seen through: nothing on the line here
+    const double margin_m = cfg.margin_m + cfg.margin_per_m2 * p_cam.z() * p_cam.z();
+    bool stands_out = false;
+    for (const double offset_m : {cfg.offset_near_m, cfg.offset_far_m})
+      stands_out = stands_out || both_sides_behind(depth_m, uv, n_img, offset_m * f_px / p_cam.z(), z, margin_m);
+    out += stands_out;
+  }
+  return told ? static_cast<double>(out) / told : -1;
+}
+
+std::vector<Segment3D> keep_lines_standing_out(const std::vector<Segment3D>& lines, const cv::Mat& depth_m,
+                                               const Intrinsics& K, const LineSupportConfig& cfg) {
+  if (!cfg.enabled) return lines;
+  std::vector<Segment3D> kept;
+  for (const Segment3D& l : lines) {
+    const double share = line_stand_out_share(l, depth_m, K, cfg);
+    if (share < 0 || share >= cfg.min_share) kept.push_back(l);
+  }
+  return kept;
+}
+
+}  // namespace pushview

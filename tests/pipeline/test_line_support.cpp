@@ -1,0 +1,160 @@
+// The depth check of 3D lines (line_support.hpp, docs/method.md "Lines that
+// stand out") and the fruit kept out of the branch mask
+// (fruit_pixels_for_branches, "Fruit kept out of the branch mask"): a
+// branch in front of a wall is kept, a line lying on the wall, a trunk or
+// a leaf is dropped, a hidden line is not judged, on any camera; a thin
+// fruit-coloured blob along a branch is left to the branch mask, a round
+// one and the target are not.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/branch_segmentation.hpp"
+#include "pipeline/line_support.hpp"
+#include "support/raycast.hpp"
+
+using namespace pushview;
+using namespace pushview::test;
+
+namespace {
+
+// A horizontal branch (1 cm radius) at 1.0 m, its axis as the line, in
+// front of a wall at z_wall (0: no reading, the sky).
+struct BranchFrame {
+  Rendered r;
+  Segment3D axis;
+};
+
+BranchFrame branch_before_wall(const Intrinsics& K, double z_wall) {
+  RayScene s;
+  s.K = K;
+  s.background_z = z_wall;
+  const Eigen::Vector3d a(-0.15, 0.0, 1.0), b(0.15, 0.0, 1.0);
+  s.cylinders.push_back({a, b, 0.01, {60, 80, 100}});
+  return {render(s), Segment3D{a, b, false}};
+}
+
+}  // namespace
+
+TEST_CASE("a branch in front of a wall or the sky stands out, on any camera", "[line_support]") {
+  const LineSupportConfig cfg;
+  for (const Intrinsics& K : {centred_camera(640, 480, 615), centred_camera(1920, 1080, 917),
+                              centred_camera(240, 240, 917)}) {
+    for (const double z_wall : {1.5, 0.0}) {
+      const BranchFrame bf = branch_before_wall(K, z_wall);
+      const double share = line_stand_out_share(bf.axis, bf.r.frame.depth_m, K, cfg);
+      CAPTURE(K.width, z_wall, share);
+      CHECK(share > 0.9);
+      CHECK(keep_lines_standing_out({bf.axis}, bf.r.frame.depth_m, K, cfg).size() == 1);
+    }
+  }
+}
+
+TEST_CASE("a line lying on a wall, a trunk or a fruit does not stand out", "[line_support]") {
+  const LineSupportConfig cfg;
+  const Intrinsics K = centred_camera(640, 480, 615);
+  SECTION("a flat wall at the line's depth (bark texture behind the tree)") {
+    const cv::Mat wall(K.height, K.width, CV_32FC1, cv::Scalar(1.0f));
+    const Segment3D on_wall{{-0.1, 0.05, 1.0}, {0.1, -0.05, 1.0}, false};
+    CHECK(line_stand_out_share(on_wall, wall, K, cfg) == Approx(0.0));
+    CHECK(keep_lines_standing_out({on_wall}, wall, K, cfg).empty());
+  }
+  SECTION("along a trunk 20 cm wide, against the sky") {
+    RayScene s;
+    s.K = K;
+    s.cylinders.push_back({{0.0, -0.3, 1.2}, {0.0, 0.3, 1.2}, 0.10, {50, 60, 70}});
+    const Rendered r = render(s);
+    const Segment3D along{{0.0, -0.2, 1.1}, {0.0, 0.2, 1.1}, false};  // on the trunk's front
+    CHECK(line_stand_out_share(along, r.frame.depth_m, K, cfg) < cfg.min_share);
+  }
+  SECTION("along a leaf 10 cm wide, 5 cm in front of the foliage") {
+    // A flat ellipsoid facing the camera: a leaf, not a branch.
+    RayScene s;
+    s.K = K;
+    s.background_z = 0.85;
+    s.ellipsoids.push_back({{0.0, 0.0, 0.8}, {0.08, 0.05, 0.003}, {40, 140, 60}});
+    const Rendered r = render(s);
+    const Segment3D along{{-0.05, 0.0, 0.797}, {0.05, 0.0, 0.797}, false};
+    CHECK(line_stand_out_share(along, r.frame.depth_m, K, cfg) < cfg.min_share);
+  }
+  // Not caught: a line across a single fruit, whose sides are within the
+  // far offset of its rim; fruit is kept out by the fruit mask instead.
+}
+
+TEST_CASE("a line hidden behind something nearer is not judged; one seen through is", "[line_support]") {
+  const LineSupportConfig cfg;
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const Segment3D line{{-0.1, 0.0, 1.0}, {0.1, 0.0, 1.0}, false};
+  const cv::Mat leaf_in_front(K.height, K.width, CV_32FC1, cv::Scalar(0.6f));
+  CHECK(line_stand_out_share(line, leaf_in_front, K, cfg) == -1.0);
+  CHECK(keep_lines_standing_out({line}, leaf_in_front, K, cfg).size() == 1);
+  const cv::Mat no_depth = cv::Mat::zeros(K.height, K.width, CV_32FC1);
+  CHECK(line_stand_out_share(line, no_depth, K, cfg) == -1.0);
+  // Nothing at the line's depth: the camera sees the wall behind it.
+  const cv::Mat wall_behind(K.height, K.width, CV_32FC1, cv::Scalar(1.5f));
+  CHECK(line_stand_out_share(line, wall_behind, K, cfg) == Approx(0.0));
+  CHECK(keep_lines_standing_out({line}, wall_behind, K, cfg).empty());
+}
+
+TEST_CASE("line_support.enabled = false keeps every line", "[line_support]") {
+  LineSupportConfig cfg;
+  cfg.enabled = false;
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const cv::Mat wall(K.height, K.width, CV_32FC1, cv::Scalar(1.0f));
+  const Segment3D on_wall{{-0.1, 0.0, 1.0}, {0.1, 0.0, 1.0}, false};
+  CHECK(keep_lines_standing_out({on_wall, on_wall}, wall, K, cfg).size() == 2);
+}
+
+TEST_CASE("a stand-out share is invariant to the sampling direction and under depth noise", "[line_support]") {
+  const LineSupportConfig cfg;
+  const Intrinsics K = centred_camera(640, 480, 615);
+  BranchFrame bf = branch_before_wall(K, 1.4);
+  std::mt19937 rng(7);
+  add_depth_noise(bf.r.frame.depth_m, rng, 0.0045);
+  const Segment3D reversed{bf.axis.p1_m, bf.axis.p0_m, false};
+  const double forward = line_stand_out_share(bf.axis, bf.r.frame.depth_m, K, cfg);
+  CHECK(forward > 0.8);
+  CHECK(line_stand_out_share(reversed, bf.r.frame.depth_m, K, cfg) == Approx(forward).margin(0.1));
+}
+
+namespace {
+
+FruitBlob blob_from(const cv::Mat& mask, double depth_m) {
+  FruitBlob b;
+  b.type = FruitType::Orange;
+  b.mask = mask;
+  b.bbox = cv::boundingRect(mask);
+  b.area_px = cv::countNonZero(mask);
+  b.depth_median_m = depth_m;
+  return b;
+}
+
+}  // namespace
+
+TEST_CASE("only fruit-shaped candidates are kept out of the branch mask", "[line_support][branch]") {
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const FruitSegmentationConfig fruit;
+  // At 1 m an orange (profile diameter) is about 46 px across.
+  cv::Mat strip = cv::Mat::zeros(K.height, K.width, CV_8UC1), disc = strip.clone(), target = strip.clone();
+  cv::line(strip, {100, 100}, {300, 160}, 255, 8);      // a light-brown branch, 8 px wide
+  cv::circle(disc, {450, 300}, 20, 255, cv::FILLED);   // a fruit, 40 px across
+  cv::line(target, {100, 400}, {200, 400}, 255, 8);    // a thin sliver: the target itself
+  const std::vector<FruitBlob> candidates{blob_from(strip, 1.0), blob_from(disc, 1.0)};
+  const FruitBlob tb = blob_from(target, 1.0);
+
+  const cv::Mat out = fruit_pixels_for_branches(tb, candidates, K, fruit, 0.4);
+  CHECK(cv::countNonZero(out & strip) == 0);
+  CHECK(cv::countNonZero(out & disc) == cv::countNonZero(disc));
+  CHECK(cv::countNonZero(out & target) == cv::countNonZero(target));
+  SECTION("0 keeps every candidate out, as before") {
+    const cv::Mat all = fruit_pixels_for_branches(tb, candidates, K, fruit, 0.0);
+    CHECK(cv::countNonZero(all) == cv::countNonZero(strip | disc | target));
+  }
+  SECTION("the rule is metric: the same strip seen from 5 m is as wide as a fruit there") {
+    const std::vector<FruitBlob> far{blob_from(strip, 5.0)};
+    CHECK(cv::countNonZero(fruit_pixels_for_branches(tb, far, K, fruit, 0.4) & strip) == cv::countNonZero(strip));
+  }
+}
