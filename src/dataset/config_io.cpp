@@ -97,7 +97,7 @@ template <class F> void visit(Hough2DConfig& c, F&& f) {
   f("rho_res_px", c.rho_res_px); f("theta_res_rad", c.theta_res_rad); f("threshold", c.threshold);
   f("min_length_px", c.min_length_px); f("max_gap_px", c.max_gap_px); f("rho_th_px", c.rho_th_px);
   f("theta_th_rad", c.theta_th_rad); f("max_segments", c.max_segments);
-  f("reference_width_px", c.reference_width_px);
+  f("reference_width_px", c.reference_width_px); f("similar_strips_touch", c.similar_strips_touch);
 }
 template <class F> void visit(Hough3DConfig& c, F&& f) {
   f("d_pi_m", c.d_pi_m); f("extent_margin_px", c.extent_margin_px);
@@ -106,6 +106,7 @@ template <class F> void visit(Hough3DConfig& c, F&& f) {
   f("point_stride", c.point_stride); f("merge_angle_rad", c.merge_angle_rad);
   f("merge_dist_m", c.merge_dist_m); f("offset_to_axis", c.offset_to_axis);
   f("max_raster_lines", c.max_raster_lines); f("refine_band_m", c.refine_band_m);
+  f("seen_within_extent", c.seen_within_extent); f("raster_passes", c.raster_passes);
   f("min_refine_points", c.min_refine_points);
 }
 template <class F> void visit(RansacLinesConfig& c, F&& f) {
@@ -130,6 +131,7 @@ template <class F> void visit(LineSupportConfig& c, F&& f) {
   f("enabled", c.enabled); f("sample_step_m", c.sample_step_m); f("offset_near_m", c.offset_near_m);
   f("offset_far_m", c.offset_far_m); f("margin_m", c.margin_m); f("margin_per_m2", c.margin_per_m2);
   f("on_line_m", c.on_line_m); f("min_share", c.min_share);
+  f("side_window_m", c.side_window_m);
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse); f("occluder", c.occluder);

@@ -303,6 +303,10 @@ struct Hough2DConfig {
   double reference_width_px = 640;
   double rho_th_px = 25;             // paper, Sec. VII (15-25 in other scenes)
   double theta_th_rad = 0.5235988;   // pi/6, paper Sec. VII
+  // Similar lines are one branch only when their strips touch (docs/method.md,
+  // "Similar lines side by side"): two thin branches 20-30 px apart are
+  // within rho_th_px and were merged into one. false: the printed rule.
+  bool similar_strips_touch = true;
   int max_segments = 40;             // longest kept; bounds the 3D stage's work
 };
 
@@ -331,6 +335,15 @@ struct Hough3DConfig {
   // Hough gives a few lines per branch strip);
   int max_raster_lines = 12;
   double refine_band_m = 0.01;     // points within max(2 cells, this) of a raster line are its own
+  // A raster line on an already refined line is skipped only when its middle
+  // lies within that line's extent (plus max_gap_m); false: anywhere along
+  // the infinite line, which lost a branch's collinear continuation.
+  bool seen_within_extent = true;
+  // Lines 8-9 repeated on the points no refined line explains, up to this
+  // many times (1: the paper's single raster Hough): OpenCV's probabilistic
+  // Hough clears the pixels of walks too short to be lines, and a short
+  // piece beside a long one could vanish from a single pass.
+  int raster_passes = 3;
   int min_refine_points = 4;       // fewer: no line is fitted
 };
 
@@ -352,6 +365,10 @@ struct LineSupportConfig {
   double margin_m = 0.02;
   double margin_per_m2 = 0.005;
   double on_line_m = 0.05;  // the depth at a sample within this of the line: the line is seen there
+  // Each side reads the nearest depth within this half side (metric, at the
+  // sample's depth): single dropped readings on a dim surface are no gap
+  // behind the line. 0: the one pixel.
+  double side_window_m = 0.005;
   double min_share = 0.2;
 };
 

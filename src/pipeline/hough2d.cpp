@@ -18,6 +18,10 @@ void hough_params(const Segment2D& s, double* rho, double* theta) {
 
 namespace {
 
+// Radii from the half-resolution distance transform are good to about a
+// pixel each; two strips this much apart beyond their radii still touch.
+constexpr double kTouchTolPx = 2.0;
+
 double seg_length(const Segment2D& s) { return (s.p1_px - s.p0_px).norm(); }
 
 bool similar(const Segment2D& a, const Segment2D& b, double rho_th, double theta_th) {
@@ -33,9 +37,22 @@ bool similar(const Segment2D& a, const Segment2D& b, double rho_th, double theta
   return dt < theta_th && dr < rho_th;
 }
 
+// The two segments' strips (each its radius either side) overlap or come
+// within tol_px: the mean distance of s's end points from k's line is at
+// most the two radii plus tol_px.
+bool strips_touch(const BranchSegment2D& k, const BranchSegment2D& s, double tol_px) {
+  const Eigen::Vector2d d = (k.seg.p1_px - k.seg.p0_px).normalized();
+  auto dist = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d w = p - k.seg.p0_px;
+    return std::abs(w.x() * d.y() - w.y() * d.x());
+  };
+  return 0.5 * (dist(s.seg.p0_px) + dist(s.seg.p1_px)) <= k.radius_px + s.radius_px + tol_px;
+}
+
 }  // namespace
 
-std::vector<BranchSegment2D> remove_similar_lines(std::vector<BranchSegment2D> segs, double rho_th, double theta_th) {
+std::vector<BranchSegment2D> remove_similar_lines(std::vector<BranchSegment2D> segs, double rho_th, double theta_th,
+                                                  double touch_tol_px) {
   std::sort(segs.begin(), segs.end(),
             [](const BranchSegment2D& a, const BranchSegment2D& b) { return seg_length(a.seg) > seg_length(b.seg); });
   std::vector<BranchSegment2D> kept;
@@ -43,6 +60,7 @@ std::vector<BranchSegment2D> remove_similar_lines(std::vector<BranchSegment2D> s
     bool merged = false;
     for (auto& k : kept) {
       if (!similar(k.seg, s.seg, rho_th, theta_th)) continue;
+      if (touch_tol_px >= 0 && !strips_touch(k, s, touch_tol_px)) continue;  // two branches side by side
       // Extend the kept (longer) segment over the other's extent along it,
       // when the two overlap or nearly touch; otherwise they are distinct
       // pieces of collinear structure and both stay.
@@ -94,7 +112,8 @@ std::vector<BranchSegment2D> detect_segments_2d(const cv::Mat& branch_mask, cons
     b.radius_px = n ? kScale * sum / n : 0.0;
     segs.push_back(b);
   }
-  segs = remove_similar_lines(std::move(segs), px_scale * cfg.rho_th_px, cfg.theta_th_rad);
+  segs = remove_similar_lines(std::move(segs), px_scale * cfg.rho_th_px, cfg.theta_th_rad,
+                              cfg.similar_strips_touch ? px_scale * kTouchTolPx : -1.0);
   if (static_cast<int>(segs.size()) > cfg.max_segments) segs.resize(static_cast<size_t>(cfg.max_segments));
   return segs;
 }

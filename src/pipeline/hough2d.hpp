@@ -25,8 +25,12 @@ struct BranchSegment2D {
 void hough_params(const Segment2D& s, double* rho, double* theta);
 
 // Merges segments whose (rho, theta) are both within the thresholds: the
-// longer one is kept, extended to cover the other's extent along it.
-std::vector<BranchSegment2D> remove_similar_lines(std::vector<BranchSegment2D> segs, double rho_th, double theta_th);
+// longer one is kept, extended to cover the other's extent along it. With
+// touch_tol_px >= 0, only segments whose strips touch (the shorter's mean
+// distance from the longer's line at most their radii plus touch_tol_px):
+// two thin branches side by side, within rho_th of each other, both stay.
+std::vector<BranchSegment2D> remove_similar_lines(std::vector<BranchSegment2D> segs, double rho_th, double theta_th,
+                                                  double touch_tol_px = -1.0);
 
 std::vector<BranchSegment2D> detect_segments_2d(const cv::Mat& branch_mask, const Hough2DConfig& cfg);
 

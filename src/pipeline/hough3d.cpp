@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
@@ -74,6 +75,106 @@ struct PlaneLine {
   double t_min = 0, t_max = 0;
 };
 
+// A raster line already refined: its middle within band_m of a refined
+// line, parallel within merge_angle_rad and, with seen_within_extent,
+// within that line's extent plus max_gap_m (Hough gives several raster
+// lines per thick strip; a collinear piece beyond the extent is another
+// piece of branch, refined on its own).
+bool already_refined(const Eigen::Vector2d& mid_plane, const Eigen::Vector2d& dir_plane,
+                     const std::vector<PlaneLine>& refined, double band_m, const Hough3DConfig& cfg) {
+  const double cos_merge = std::cos(cfg.merge_angle_rad);
+  for (const PlaneLine& k : refined) {
+    const double t_mid = (mid_plane - k.origin_plane).dot(k.dir_plane);
+    const bool within =
+        !cfg.seen_within_extent || (t_mid >= k.t_min - cfg.max_gap_m && t_mid <= k.t_max + cfg.max_gap_m);
+    if (within && std::abs(cross2(mid_plane - k.origin_plane, k.dir_plane)) < band_m &&
+        std::abs(k.dir_plane.dot(dir_plane)) > cos_merge)
+      return true;
+  }
+  return false;
+}
+
+// Refine a raster line on the points themselves: a least-squares line
+// through the in-plane points near it, and its extent from them, so that
+// neither the raster cell nor Hough's end points limit accuracy. nullopt:
+// fewer than min_refine_points near it.
+std::optional<PlaneLine> refine_on_points(const Eigen::Vector2d& q0_plane, const Eigen::Vector2d& q1_plane,
+                                          const std::vector<Eigen::Vector2d>& pts_plane, double band_m,
+                                          const Hough3DConfig& cfg) {
+  const Eigen::Vector2d raster_dir_plane = (q1_plane - q0_plane).normalized();
+  const double raster_len_m = (q1_plane - q0_plane).norm();
+  std::vector<cv::Point2f> near_plane;
+  for (const auto& q_plane : pts_plane) {
+    const Eigen::Vector2d w_plane = q_plane - q0_plane;
+    const double t_m = w_plane.dot(raster_dir_plane);
+    if (t_m < -cfg.max_gap_m || t_m > raster_len_m + cfg.max_gap_m) continue;
+    if (std::abs(cross2(w_plane, raster_dir_plane)) < band_m)
+      near_plane.emplace_back(float(q_plane.x()), float(q_plane.y()));
+  }
+  if (near_plane.size() < static_cast<size_t>(std::max(2, cfg.min_refine_points))) return std::nullopt;
+  cv::Vec4f fit;
+  cv::fitLine(near_plane, fit, cv::DIST_L2, 0, kFitLineReps, kFitLineAeps);
+  PlaneLine line{Eigen::Vector2d(fit[2], fit[3]), Eigen::Vector2d(fit[0], fit[1]), 1e9, -1e9};
+  for (const auto& q : near_plane) {
+    const double t_m = (Eigen::Vector2d(q.x, q.y) - line.origin_plane).dot(line.dir_plane);
+    line.t_min = std::min(line.t_min, t_m), line.t_max = std::max(line.t_max, t_m);
+  }
+  return line;
+}
+
+// Lines 8-9 of Algorithm 1 once: the points' raster, its Hough, and each
+// raster line not yet refined refined on the points (longest first, at most
+// max_raster_lines refinements in all, counted in `refinements`).
+void refine_raster_lines(const std::vector<Eigen::Vector2d>& pts_plane, const Hough3DConfig& cfg, double band_m,
+                         std::vector<PlaneLine>& refined, int& refinements) {
+  const PlaneRaster raster = rasterise(pts_plane, cfg.cell_m);
+  std::vector<cv::Vec4i> lines_cell;
+  cv::HoughLinesP(raster.image, lines_cell, 1.0, CV_PI / 180.0, cfg.threshold, cfg.min_length_m / cfg.cell_m,
+                  cfg.max_gap_m / cfg.cell_m);
+  std::sort(lines_cell.begin(), lines_cell.end(),
+            [](const cv::Vec4i& l, const cv::Vec4i& m) { return segment_length_px(l) > segment_length_px(m); });
+  for (const auto& l : lines_cell) {
+    if (refinements >= cfg.max_raster_lines) break;
+    const Eigen::Vector2d q0_plane = raster.cell_centre_plane(l[0], l[1]);
+    const Eigen::Vector2d q1_plane = raster.cell_centre_plane(l[2], l[3]);
+    if (already_refined(0.5 * (q0_plane + q1_plane), (q1_plane - q0_plane).normalized(), refined, band_m, cfg))
+      continue;  // cheap; only refinements count
+    ++refinements;
+    if (auto line = refine_on_points(q0_plane, q1_plane, pts_plane, band_m, cfg)) refined.push_back(*line);
+  }
+}
+
+// Removes the points that the lines refined[from..] explain: within band_m
+// of one and within its extent plus max_gap_m.
+void drop_explained_points(std::vector<Eigen::Vector2d>& pts_plane, const std::vector<PlaneLine>& refined, size_t from,
+                           double band_m, double max_gap_m) {
+  auto explained = [&](const Eigen::Vector2d& q_plane) {
+    for (size_t i = from; i < refined.size(); ++i) {
+      const PlaneLine& k = refined[i];
+      const double t_m = (q_plane - k.origin_plane).dot(k.dir_plane);
+      if (t_m >= k.t_min - max_gap_m && t_m <= k.t_max + max_gap_m &&
+          std::abs(cross2(q_plane - k.origin_plane, k.dir_plane)) < band_m)
+        return true;
+    }
+    return false;
+  };
+  pts_plane.erase(std::remove_if(pts_plane.begin(), pts_plane.end(), explained), pts_plane.end());
+}
+
+// The camera sees the front of the cylinder; the points kept lie at
+// r cos(phi) in front of the axis, phi uniform in sin over the slab
+// |N.p| < d_Pi, so their mean is k r in front with
+// k = (asin(x)/x + sqrt(1 - x^2)) / 2, x = min(1, d_Pi / r). Both end points
+// move back along their rays by k r.
+void offset_to_axis(Segment3D& seg, double radius_px, const Intrinsics& K, double d_pi_m) {
+  for (Eigen::Vector3d* p_cam : {&seg.p0_m, &seg.p1_m}) {
+    const double radius_m = radius_px * p_cam->z() / K.fx;
+    const double x = std::clamp(d_pi_m / std::max(radius_m, 1e-6), 1e-6, 1.0);
+    const double k_front = 0.5 * (std::asin(x) / x + std::sqrt(1.0 - x * x));
+    *p_cam += k_front * radius_m * p_cam->normalized();
+  }
+}
+
 }  // namespace
 
 BranchPoints branch_points(const cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics& K, int stride) {
@@ -133,58 +234,24 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
   }
   if (pts_plane.size() < static_cast<size_t>(cfg.threshold)) return out;
 
-  // Line 8: the new 2D image, a metric raster of the in-plane points.
-  const double cell_m = cfg.cell_m;
-  const PlaneRaster raster = rasterise(pts_plane, cell_m);
-  // Line 9: the second Hough.
-  std::vector<cv::Vec4i> lines_cell;
-  cv::HoughLinesP(raster.image, lines_cell, 1.0, CV_PI / 180.0, cfg.threshold, cfg.min_length_m / cell_m,
-                  cfg.max_gap_m / cell_m);
+  // Lines 8-9, repeated on the points no line explains yet
+  // (hough3d.raster_passes): the probabilistic Hough clears the pixels it
+  // walks even when the walk is too short to be a line, so a short branch
+  // piece beside a long one can vanish from the first pass.
+  const double band_m = std::max(2.0 * cfg.cell_m, cfg.refine_band_m);
+  std::vector<PlaneLine> refined;
+  std::vector<Eigen::Vector2d> remaining_plane = std::move(pts_plane);
+  int refinements = 0;
+  for (int pass = 0; pass < std::max(1, cfg.raster_passes); ++pass) {
+    if (remaining_plane.size() < static_cast<size_t>(cfg.threshold) || refinements >= cfg.max_raster_lines) break;
+    const size_t before = refined.size();
+    refine_raster_lines(remaining_plane, cfg, band_m, refined, refinements);
+    if (refined.size() == before) break;
+    drop_explained_points(remaining_plane, refined, before, band_m, cfg.max_gap_m);
+  }
   // Lines 10-11: back to metres in the plane frame, then R(K, -alpha).
   const Eigen::Matrix3d R_cam_plane = R_plane_cam.transpose();
-  // Longest first; a raster line lying on a branch already refined is the
-  // same branch again (Hough gives several per thick strip).
-  std::sort(lines_cell.begin(), lines_cell.end(),
-            [](const cv::Vec4i& l, const cv::Vec4i& m) { return segment_length_px(l) > segment_length_px(m); });
-  // Points this near a raster line belong to it: two cells, and at least the
-  // configured band (a few branch radii).
-  const double band_m = std::max(2.0 * cell_m, cfg.refine_band_m);
-  const double cos_merge = std::cos(cfg.merge_angle_rad);
-  std::vector<PlaneLine> refined;
-  int tried = 0;
-  for (const auto& l : lines_cell) {
-    if (++tried > cfg.max_raster_lines) break;
-    // Refine on the points themselves: a least-squares line through the
-    // in-plane points near the raster segment, and its extent from them, so
-    // that neither the raster cell nor Hough's end points limit accuracy.
-    const Eigen::Vector2d q0_plane = raster.cell_centre_plane(l[0], l[1]);
-    const Eigen::Vector2d q1_plane = raster.cell_centre_plane(l[2], l[3]);
-    const Eigen::Vector2d raster_dir_plane = (q1_plane - q0_plane).normalized();
-    const Eigen::Vector2d mid_plane = 0.5 * (q0_plane + q1_plane);
-    bool seen = false;
-    for (const PlaneLine& k : refined)
-      if (std::abs(cross2(mid_plane - k.origin_plane, k.dir_plane)) < band_m &&
-          std::abs(k.dir_plane.dot(raster_dir_plane)) > cos_merge)
-        seen = true;
-    if (seen) continue;
-    const double raster_len_m = (q1_plane - q0_plane).norm();
-    std::vector<cv::Point2f> near_plane;
-    for (const auto& q_plane : pts_plane) {
-      const Eigen::Vector2d w_plane = q_plane - q0_plane;
-      const double t_m = w_plane.dot(raster_dir_plane);
-      if (t_m < -cfg.max_gap_m || t_m > raster_len_m + cfg.max_gap_m) continue;
-      if (std::abs(cross2(w_plane, raster_dir_plane)) < band_m)
-        near_plane.emplace_back(float(q_plane.x()), float(q_plane.y()));
-    }
-    if (near_plane.size() < static_cast<size_t>(std::max(2, cfg.min_refine_points))) continue;
-    cv::Vec4f fit;
-    cv::fitLine(near_plane, fit, cv::DIST_L2, 0, kFitLineReps, kFitLineAeps);
-    PlaneLine line{Eigen::Vector2d(fit[2], fit[3]), Eigen::Vector2d(fit[0], fit[1]), 1e9, -1e9};
-    for (const auto& q : near_plane) {
-      const double t_m = (Eigen::Vector2d(q.x, q.y) - line.origin_plane).dot(line.dir_plane);
-      line.t_min = std::min(line.t_min, t_m), line.t_max = std::max(line.t_max, t_m);
-    }
-    refined.push_back(line);
+  for (const PlaneLine& line : refined) {
     if (line.t_max - line.t_min < cfg.min_length_m) continue;
     auto lift = [&](double t_m) {
       const Eigen::Vector2d q_plane = line.origin_plane + t_m * line.dir_plane;
@@ -192,18 +259,7 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
     };
     Segment3D seg{lift(line.t_min), lift(line.t_max), false};
     if (seg.p0_m.z() <= 0 || seg.p1_m.z() <= 0) continue;
-    if (cfg.offset_to_axis && s.radius_px > 0) {
-      // The camera sees the front of the cylinder; the points kept lie at
-      // r cos(phi) in front of the axis, phi uniform in sin over the slab
-      // |N.p| < d_Pi, so their mean is k r in front with
-      // k = (asin(x)/x + sqrt(1 - x^2)) / 2, x = min(1, d_Pi / r).
-      for (Eigen::Vector3d* p_cam : {&seg.p0_m, &seg.p1_m}) {
-        const double radius_m = s.radius_px * p_cam->z() / K.fx;
-        const double x = std::clamp(cfg.d_pi_m / std::max(radius_m, 1e-6), 1e-6, 1.0);
-        const double k_front = 0.5 * (std::asin(x) / x + std::sqrt(1.0 - x * x));
-        *p_cam += k_front * radius_m * p_cam->normalized();
-      }
-    }
+    if (cfg.offset_to_axis && s.radius_px > 0) offset_to_axis(seg, s.radius_px, K, cfg.d_pi_m);
     out.push_back(seg);
   }
   return out;

@@ -1,7 +1,9 @@
 // The depth check of 3D branch lines (see line_support.hpp).
 #include "pipeline/line_support.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace pushview {
 namespace {
@@ -13,13 +15,39 @@ float depth_at(const cv::Mat& depth_m, double u, double v) {
   return depth_m.at<float>(static_cast<int>(iv), static_cast<int>(iu));
 }
 
+// The median valid depth of nine readings on a 3 x 3 grid spanning the
+// square of half side half_px around (u, v), when at least half of them
+// have a reading; 0 otherwise (outside the image, the sky, or a surface the
+// sensor mostly misses). Nine reads, not the whole square: this runs for
+// every sample of every line.
+float side_depth(const cv::Mat& depth_m, double u, double v, int half_px) {
+  const long iu = std::lround(u), iv = std::lround(v);
+  float zs[9];
+  int n = 0, valid = 0;
+  const long step = std::max(half_px, 0);
+  for (long dy = -1; dy <= 1; ++dy)
+    for (long dx = -1; dx <= 1; ++dx) {
+      if (step == 0 && (dx != 0 || dy != 0)) continue;
+      ++n;
+      const long x = iu + dx * step, y = iv + dy * step;
+      if (x < 0 || y < 0 || x >= depth_m.cols || y >= depth_m.rows) continue;
+      const float z = depth_m.at<float>(static_cast<int>(y), static_cast<int>(x));
+      if (z > 0) zs[valid++] = z;
+    }
+  if (valid == 0 || 2 * valid < n) return 0.f;
+  std::nth_element(zs, zs + valid / 2, zs + valid);
+  return zs[valid / 2];
+}
+
 // Both sides of image point uv, s_px along the unit normal n_img, lie behind
-// z_line by margin_m (or have no reading).
+// z_line by margin_m (or have no reading). Each side reads the median depth
+// over a small square (half_px): on a dim or dark surface the sensor drops
+// single readings, and a hole beside the line is not what lies behind it.
 bool both_sides_behind(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const Eigen::Vector2d& n_img, double s_px,
-                       double z_line, double margin_m) {
+                       int half_px, double z_line, double margin_m) {
   for (const double sign : {1.0, -1.0}) {
     const Eigen::Vector2d q = uv + sign * s_px * n_img;
-    const float z = depth_at(depth_m, q.x(), q.y());
+    const float z = side_depth(depth_m, q.x(), q.y(), half_px);
     if (z > 0 && z <= z_line + margin_m) return false;
   }
   return true;
@@ -47,9 +75,11 @@ double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const
     ++told;
     if (std::abs(z - p_cam.z()) > cfg.on_line_m) continue;  // seen through: nothing on the line here
     const double margin_m = cfg.margin_m + cfg.margin_per_m2 * p_cam.z() * p_cam.z();
+    const int side_half_px = static_cast<int>(std::lround(cfg.side_window_m * f_px / p_cam.z()));
     bool stands_out = false;
     for (const double offset_m : {cfg.offset_near_m, cfg.offset_far_m})
-      stands_out = stands_out || both_sides_behind(depth_m, uv, n_img, offset_m * f_px / p_cam.z(), z, margin_m);
+      stands_out = stands_out || both_sides_behind(depth_m, uv, n_img, offset_m * f_px / p_cam.z(), side_half_px, z,
+                                                   margin_m);
     out += stands_out;
   }
   return told ? static_cast<double>(out) / told : -1;

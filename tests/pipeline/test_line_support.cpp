@@ -99,6 +99,26 @@ TEST_CASE("a line hidden behind something nearer is not judged; one seen through
   CHECK(keep_lines_standing_out({line}, wall_behind, K, cfg).empty());
 }
 
+TEST_CASE("depth holes beside a line on a dim wall are not what lies behind it", "[line_support]") {
+  // A wall at the line's depth whose sensor drops 40% of the readings, at
+  // random: single holes on both sides looked like a gap behind the line.
+  const Intrinsics K = centred_camera(640, 480, 615);
+  cv::Mat wall(K.height, K.width, CV_32FC1, cv::Scalar(1.2f));
+  std::mt19937 rng(3);
+  std::bernoulli_distribution dropped(0.4);
+  for (int v = 0; v < wall.rows; ++v)
+    for (int u = 0; u < wall.cols; ++u)
+      if (dropped(rng)) wall.at<float>(v, u) = 0.f;
+  const Segment3D on_wall{{-0.1, 0.0, 1.2}, {0.1, 0.02, 1.2}, false};
+  LineSupportConfig cfg;
+  const double windowed = line_stand_out_share(on_wall, wall, K, cfg);
+  cfg.side_window_m = 0;  // one pixel per side
+  const double one_pixel = line_stand_out_share(on_wall, wall, K, cfg);
+  CAPTURE(windowed, one_pixel);
+  CHECK(windowed == Approx(0.0));
+  CHECK(one_pixel > 0.1);  // about the chance that both sides of some offset are holes
+}
+
 TEST_CASE("line_support.enabled = false keeps every line", "[line_support]") {
   LineSupportConfig cfg;
   cfg.enabled = false;

@@ -87,10 +87,69 @@ TEST_CASE("similar 2D lines are merged, distinct ones kept", "[hough2d]") {
   CHECK(len > 215);
 }
 
+TEST_CASE("similar 2D lines side by side are one branch only when their strips touch", "[hough2d]") {
+  // Two thin branches (3 px radius) 24 px apart and 4 degrees off: within
+  // the paper's rho and theta thresholds, but two strips.
+  std::vector<BranchSegment2D> segs;
+  segs.push_back({{{100, 100}, {400, 100}}, 3});
+  segs.push_back({{{150, 124}, {350, 138}}, 3});
+  CHECK(remove_similar_lines(segs, 25, M_PI / 6).size() == 1);        // the printed rule merges them
+  CHECK(remove_similar_lines(segs, 25, M_PI / 6, 2.0).size() == 2);   // strips apart: both stay
+  // One thick strip (8 px radius) seen as two lines 6 px apart: merged.
+  std::vector<BranchSegment2D> thick;
+  thick.push_back({{{100, 200}, {400, 200}}, 8});
+  thick.push_back({{{120, 206}, {380, 206}}, 8});
+  CHECK(remove_similar_lines(thick, 25, M_PI / 6, 2.0).size() == 1);
+}
+
 TEST_CASE("the rotation of Algorithm 1 takes the plane normal onto z", "[hough3d]") {
   for (const Eigen::Vector3d& n : {Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(1, 0, 0)}) {
     const Eigen::Matrix3d R = rotation_normal_to_z(n.normalized());
     CHECK((R * n.normalized() - Eigen::Vector3d::UnitZ()).norm() < 1e-9);
     CHECK(std::abs(R.determinant() - 1.0) < 1e-9);
+  }
+}
+
+TEST_CASE("a branch continuing past a gap is refined on both sides of it", "[hough3d]") {
+  // One straight branch at 1 m seen as two pieces (a leaf hides 4 cm of
+  // it, twice hough3d.max_gap_m): 20 cm, then 8 cm. The 2D segment spans
+  // both; the shorter piece lies on the longer one's line beyond its end.
+  const Intrinsics K = centred_camera(640, 480, 615);
+  BranchPoints pts;
+  for (double x = -0.15; x <= 0.17; x += 0.0015) {
+    if (x > 0.05 && x < 0.09) continue;
+    for (double dy = -0.004; dy <= 0.004; dy += 0.002) {
+      const Eigen::Vector3d p_cam(x, 0.02 + dy, 1.0);
+      const Eigen::Vector2d uv = project_px(K, p_cam);
+      pts.uv.emplace_back(float(uv.x()), float(uv.y()));
+      pts.p_cam.push_back(p_cam);
+    }
+  }
+  BranchSegment2D s;
+  s.seg.p0_px = project_px(K, {-0.15, 0.02, 1.0});
+  s.seg.p1_px = project_px(K, {0.17, 0.02, 1.0});
+  s.radius_px = 0;  // no offset to the axis: the points are the axis here
+  auto covers = [](const std::vector<Segment3D>& found, double x_lo, double x_hi) {
+    for (const auto& f : found) {
+      const double lo = std::min(f.p0_m.x(), f.p1_m.x()), hi = std::max(f.p0_m.x(), f.p1_m.x());
+      if (lo <= x_lo + 0.01 && hi >= x_hi - 0.01 && std::abs(f.p0_m.z() - 1.0) < 0.01) return true;
+    }
+    return false;
+  };
+  Hough3DConfig cfg;
+  const auto found = extend_segment_to_3d(s, pts, K, cfg);
+  for (const auto& f : found) UNSCOPED_INFO("found " << f.p0_m.transpose() << " -> " << f.p1_m.transpose());
+  CHECK(covers(found, -0.15, 0.05));
+  CHECK(covers(found, 0.09, 0.17));
+  SECTION("hough3d.raster_passes = 1 (one raster Hough, as printed) loses the short piece here") {
+    // OpenCV's probabilistic Hough cleared its pixels in a walk too short to be a line.
+    cfg.raster_passes = 1;
+    CHECK_FALSE(covers(extend_segment_to_3d(s, pts, K, cfg), 0.09, 0.17));
+  }
+  SECTION("hough3d.seen_within_extent = false skips the continuation, as before") {
+    cfg.seen_within_extent = false;
+    const auto before = extend_segment_to_3d(s, pts, K, cfg);
+    CHECK(covers(before, -0.15, 0.05));
+    CHECK_FALSE(covers(before, 0.09, 0.17));
   }
 }
