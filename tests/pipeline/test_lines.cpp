@@ -153,3 +153,36 @@ TEST_CASE("a branch continuing past a gap is refined on both sides of it", "[hou
     CHECK_FALSE(covers(before, 0.09, 0.17));
   }
 }
+
+TEST_CASE("branch points join a 2D segment's plane a metric margin beyond its ends, on any camera", "[hough3d]") {
+  // A branch at 0.4 m whose 2D segment covers only its middle 12 cm (the
+  // rest split off into other 2D pieces): the points up to
+  // hough3d.extent_margin_m (2 cm) beyond the segment's ends join it.
+  for (const Intrinsics& K : {centred_camera(640, 480, 615), centred_camera(1920, 1080, 917)}) {
+    BranchPoints pts;
+    for (double x = -0.10; x <= 0.10; x += 0.001)
+      for (double dy = -0.003; dy <= 0.003; dy += 0.0015) {
+        const Eigen::Vector3d p_cam(x, dy, 0.4);
+        const Eigen::Vector2d uv = project_px(K, p_cam);
+        pts.uv.emplace_back(float(uv.x()), float(uv.y()));
+        pts.p_cam.push_back(p_cam);
+      }
+    BranchSegment2D s;
+    s.seg.p0_px = project_px(K, {-0.06, 0.0, 0.4});
+    s.seg.p1_px = project_px(K, {0.06, 0.0, 0.4});
+    Hough3DConfig cfg;
+    auto extent = [&](const Hough3DConfig& c) {
+      double lo = 1, hi = -1;
+      for (const auto& f : extend_segment_to_3d(s, pts, K, c))
+        lo = std::min({lo, f.p0_m.x(), f.p1_m.x()}), hi = std::max({hi, f.p0_m.x(), f.p1_m.x()});
+      return std::make_pair(lo, hi);
+    };
+    CAPTURE(K.width);
+    const auto metric = extent(cfg);
+    CHECK(metric.first == Approx(-0.08).margin(0.006));
+    CHECK(metric.second == Approx(0.08).margin(0.006));
+    cfg.extent_margin_m = 0;  // the fixed 10 px: 6.5 mm at 615 px, 4.4 mm at 917 px
+    const auto pixels = extent(cfg);
+    CHECK(pixels.second - pixels.first < metric.second - metric.first - 0.02);
+  }
+}
