@@ -365,8 +365,9 @@ struct LineSupportConfig {
   double margin_m = 0.02;
   double margin_per_m2 = 0.005;
   double on_line_m = 0.05;  // the depth at a sample within this of the line: the line is seen there
-  // Each side reads the nearest depth within this half side (metric, at the
-  // sample's depth): single dropped readings on a dim surface are no gap
+  // Each side reads the median of nine readings spanning a square of this
+  // half side (metric, at the sample's depth), missing when fewer than half
+  // have a reading: single dropped readings on a dim surface are no gap
   // behind the line. 0: the one pixel.
   double side_window_m = 0.005;
   double min_share = 0.2;

@@ -238,6 +238,8 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
   // (hough3d.raster_passes): the probabilistic Hough clears the pixels it
   // walks even when the walk is too short to be a line, so a short branch
   // piece beside a long one can vanish from the first pass.
+  // Points this near a raster line belong to it: two cells, and at least the
+  // configured band (a few branch radii).
   const double band_m = std::max(2.0 * cfg.cell_m, cfg.refine_band_m);
   std::vector<PlaneLine> refined;
   std::vector<Eigen::Vector2d> remaining_plane = std::move(pts_plane);
