@@ -8,26 +8,18 @@
 namespace pushview {
 namespace {
 
-// The depth at the pixel nearest (u, v); 0 outside the image.
-float depth_at(const cv::Mat& depth_m, double u, double v) {
+// The median valid depth around (u, v): the one pixel for half_px <= 0,
+// else nine readings on a 3 x 3 grid spanning the square of half side
+// half_px, when at least half of them have a reading; 0 otherwise (outside
+// the image, the sky, or a surface the sensor mostly misses). Nine reads,
+// not the whole square: this runs for every sample of every line.
+float depth_around(const cv::Mat& depth_m, double u, double v, int half_px) {
   const long iu = std::lround(u), iv = std::lround(v);
-  if (iu < 0 || iv < 0 || iu >= depth_m.cols || iv >= depth_m.rows) return 0.f;
-  return depth_m.at<float>(static_cast<int>(iv), static_cast<int>(iu));
-}
-
-// The median valid depth of nine readings on a 3 x 3 grid spanning the
-// square of half side half_px around (u, v), when at least half of them
-// have a reading; 0 otherwise (outside the image, the sky, or a surface the
-// sensor mostly misses). Nine reads, not the whole square: this runs for
-// every sample of every line.
-float side_depth(const cv::Mat& depth_m, double u, double v, int half_px) {
-  const long iu = std::lround(u), iv = std::lround(v);
+  const long step = std::max(half_px, 0), reach = step > 0 ? 1 : 0;
   float zs[9];
   int n = 0, valid = 0;
-  const long step = std::max(half_px, 0);
-  for (long dy = -1; dy <= 1; ++dy)
-    for (long dx = -1; dx <= 1; ++dx) {
-      if (step == 0 && (dx != 0 || dy != 0)) continue;
+  for (long dy = -reach; dy <= reach; ++dy)
+    for (long dx = -reach; dx <= reach; ++dx) {
       ++n;
       const long x = iu + dx * step, y = iv + dy * step;
       if (x < 0 || y < 0 || x >= depth_m.cols || y >= depth_m.rows) continue;
@@ -47,7 +39,7 @@ bool both_sides_behind(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const 
                        int half_px, double z_line, double margin_m) {
   for (const double sign : {1.0, -1.0}) {
     const Eigen::Vector2d q = uv + sign * s_px * n_img;
-    const float z = side_depth(depth_m, q.x(), q.y(), half_px);
+    const float z = depth_around(depth_m, q.x(), q.y(), half_px);
     if (z > 0 && z <= z_line + margin_m) return false;
   }
   return true;
@@ -70,7 +62,7 @@ double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const
   for (int i = 0; i <= steps; ++i) {
     const Eigen::Vector3d p_cam = line.p0_m + (i * step_m / length_m) * d_cam;
     const Eigen::Vector2d uv = project_px(K, p_cam);
-    const float z = depth_at(depth_m, uv.x(), uv.y());
+    const float z = depth_around(depth_m, uv.x(), uv.y(), 0);
     if (!(z > 0) || z < p_cam.z() - cfg.on_line_m) continue;  // no reading, or hidden behind something nearer
     ++told;
     if (std::abs(z - p_cam.z()) > cfg.on_line_m) continue;  // seen through: nothing on the line here

@@ -38,6 +38,26 @@ int match(const std::vector<Segment3D>& found, const Cylinder& c, double* dist, 
   return best;
 }
 
+// Branch points of a strip along x at height y and depth z, as the
+// pipeline's branch_points gives them: x from lo to hi by step, skipping
+// the open interval of `gap`; across, from -half to +half by step.
+struct Range { double lo, hi, step; };
+struct Across { double half, step; };
+struct Gap { double lo = 1, hi = 0; };  // default: none
+BranchPoints strip_along_x(const Intrinsics& K, Range x_range, double y, Across across, double z, Gap gap = {}) {
+  BranchPoints pts;
+  for (double x = x_range.lo; x <= x_range.hi; x += x_range.step) {
+    if (x > gap.lo && x < gap.hi) continue;
+    for (double dy = -across.half; dy <= across.half; dy += across.step) {
+      const Eigen::Vector3d p_cam(x, y + dy, z);
+      const Eigen::Vector2d uv = project_px(K, p_cam);
+      pts.uv.emplace_back(float(uv.x()), float(uv.y()));
+      pts.p_cam.push_back(p_cam);
+    }
+  }
+  return pts;
+}
+
 }  // namespace
 
 TEST_CASE("cylinders rendered into depth come back as 3D segments within 1 cm and 3 degrees", "[hough3d]") {
@@ -115,16 +135,7 @@ TEST_CASE("a branch continuing past a gap is refined on both sides of it", "[hou
   // it, twice hough3d.max_gap_m): 20 cm, then 8 cm. The 2D segment spans
   // both; the shorter piece lies on the longer one's line beyond its end.
   const Intrinsics K = centred_camera(640, 480, 615);
-  BranchPoints pts;
-  for (double x = -0.15; x <= 0.17; x += 0.0015) {
-    if (x > 0.05 && x < 0.09) continue;
-    for (double dy = -0.004; dy <= 0.004; dy += 0.002) {
-      const Eigen::Vector3d p_cam(x, 0.02 + dy, 1.0);
-      const Eigen::Vector2d uv = project_px(K, p_cam);
-      pts.uv.emplace_back(float(uv.x()), float(uv.y()));
-      pts.p_cam.push_back(p_cam);
-    }
-  }
+  const BranchPoints pts = strip_along_x(K, {-0.15, 0.17, 0.0015}, 0.02, {0.004, 0.002}, 1.0, {0.05, 0.09});
   BranchSegment2D s;
   s.seg.p0_px = project_px(K, {-0.15, 0.02, 1.0});
   s.seg.p1_px = project_px(K, {0.17, 0.02, 1.0});
@@ -159,14 +170,7 @@ TEST_CASE("branch points join a 2D segment's plane a metric margin beyond its en
   // rest split off into other 2D pieces): the points up to
   // hough3d.extent_margin_m (2 cm) beyond the segment's ends join it.
   for (const Intrinsics& K : {centred_camera(640, 480, 615), centred_camera(1920, 1080, 917)}) {
-    BranchPoints pts;
-    for (double x = -0.10; x <= 0.10; x += 0.001)
-      for (double dy = -0.003; dy <= 0.003; dy += 0.0015) {
-        const Eigen::Vector3d p_cam(x, dy, 0.4);
-        const Eigen::Vector2d uv = project_px(K, p_cam);
-        pts.uv.emplace_back(float(uv.x()), float(uv.y()));
-        pts.p_cam.push_back(p_cam);
-      }
+    const BranchPoints pts = strip_along_x(K, {-0.10, 0.10, 0.001}, 0.0, {0.003, 0.0015}, 0.4);
     BranchSegment2D s;
     s.seg.p0_px = project_px(K, {-0.06, 0.0, 0.4});
     s.seg.p1_px = project_px(K, {0.06, 0.0, 0.4});
