@@ -71,6 +71,9 @@ template <class F> void visit(EllipseCompletionConfig& c, F&& f) {
   f("min_visible_area_px", c.min_visible_area_px); f("min_inside_fraction", c.min_inside_fraction);
   f("min_ellipse_span_deg", c.min_ellipse_span_deg);
 }
+template <class F> void visit(CompletionGuardConfig& c, F&& f) {
+  f("enabled", c.enabled); f("size_tolerance", c.size_tolerance);
+}
 template <class F> void visit(OccluderMaskConfig& c, F&& f) {
   f("depth_margin_radii", c.depth_margin_radii); f("hole_fill_diameters", c.hole_fill_diameters);
 }
@@ -134,7 +137,8 @@ template <class F> void visit(LineSupportConfig& c, F&& f) {
   f("side_window_m", c.side_window_m);
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
-  f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse); f("occluder", c.occluder);
+  f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse);
+  f("completion_guard", c.completion_guard); f("occluder", c.occluder);
   f("view_gradient", c.view_gradient); f("colour_constancy", c.colour_constancy);
   f("branch", c.branch); f("branch_depth", c.branch_depth); f("hough2d", c.hough2d); f("hough3d", c.hough3d);
   f("line_support", c.line_support); f("ransac", c.ransac);

@@ -211,6 +211,19 @@ struct EllipseCompletionConfig {
   double max_size_vs_prior = 2.0;   // fits larger than this times the prior diameter are rejected
 };
 
+// A learnt completion (Sec. IV-B's U-Net) sees only the visible depth, not
+// what hides the fruit nor the image border, so on a blob of touching fruit
+// or a fruit cut by the frame it can complete a fruit twice the size of any
+// real one. When its diameter leaves the profile's plausible range
+// (FruitProfile min/max_diameter_m) by more than size_tolerance (a share of
+// the bound), the geometric completion of Hypothesis 2 replaces it if that
+// one is nearer the range. enabled = false: the estimator's mask as it is.
+// See docs/method.md, "Completion size guard".
+struct CompletionGuardConfig {
+  bool enabled = true;
+  double size_tolerance = 0.1;
+};
+
 // What stands in front of the fruit inside the ROI (the occluder mask the
 // completion leaves out of its fit, Hypothesis 2).
 struct OccluderMaskConfig {
@@ -443,6 +456,7 @@ struct PipelineConfig {
   FruitSegmentationConfig fruit;
   RoiConfig roi;
   EllipseCompletionConfig ellipse;
+  CompletionGuardConfig completion_guard;
   OccluderMaskConfig occluder;
   ViewGradientConfig view_gradient;
   ColourConstancyConfig colour_constancy;  // used by the branch segmentation

@@ -88,12 +88,61 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
   clock.lap(cfg.line_estimator && cfg.line_estimator->name() != "hough3d" ? "lines_3d" : "hough3d");
 }
 
+// Fruit centre depth (docs/method.md): the depth at the completed centroid
+// is often on the occluder, so take the visible median depth plus the
+// radius, along the ray, of a completed mask whose box is size_px.
+double centre_depth_m(const Eigen::Vector2d& size_px, const Intrinsics& K, double z_vis) {
+  return z_vis + 0.25 * (size_px.x() / K.fx + size_px.y() / K.fy) * z_vis;
+}
+
+// Width and height in metres of that completed mask at the centre depth.
+Eigen::Vector2d completed_size_m(const Eigen::Vector2d& size_px, const Intrinsics& K, double z_vis) {
+  const double z_c = centre_depth_m(size_px, K, z_vis);
+  return {size_px.x() * z_c / K.fx, size_px.y() * z_c / K.fy};
+}
+
+Eigen::Vector2d mask_size_px(const cv::Mat& mask) {
+  const cv::Rect bb = cv::boundingRect(mask);
+  return {double(bb.width), double(bb.height)};
+}
+
+// How far a diameter lies outside the profile's plausible range, as a share
+// of the bound it passes, less the tolerance; <= 0 inside.
+double range_excess(double d_m, const FruitProfile& p, double tolerance) {
+  if (d_m > p.max_diameter_m) return d_m / p.max_diameter_m - 1 - tolerance;
+  if (d_m < p.min_diameter_m) return 1 - d_m / p.min_diameter_m - tolerance;
+  return -tolerance;
+}
+
+// Sec. IV-B with the size guard (CompletionGuardConfig, docs/method.md
+// "Completion size guard"): the estimator's completed ROI mask, or the
+// ellipse's when the estimator's diameter is implausible and the
+// ellipse's is nearer the plausible range.
+cv::Mat checked_completion(const CompletionInput& cin, const CompletionEstimator& completion, const FruitProfile& profile,
+                           const Intrinsics& K, const PipelineConfig& cfg) {
+  auto complete = [&](const CompletionEstimator& e) {
+    const CompletionOutput out = e.complete(cin);
+    return out.full_mask.empty() ? cin.visible_mask.clone() : out.full_mask;
+  };
+  cv::Mat full = complete(completion);
+  const CompletionGuardConfig& g = cfg.completion_guard;
+  if (!g.enabled || completion.name() == "ellipse") return full;
+  auto excess = [&](const cv::Mat& m) {
+    return range_excess(completed_size_m(mask_size_px(m), K, cin.fruit_depth_m).maxCoeff(), profile, g.size_tolerance);
+  };
+  const double own = excess(full);
+  if (own <= 0) return full;
+  cv::Mat geometric = complete(EllipseCompletion(cfg.ellipse));
+  return excess(geometric) < own ? geometric : full;
+}
+
 // Sec. IV-B to VI-A for one segmented fruit: ROI, completion, occlusion
 // ratio and view gradient, centre and size in 3D, view frustum.
 FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const PipelineConfig& cfg,
                             const CompletionEstimator& completion) {
   const double z_vis = blob.depth_median_m;
-  const double prior_px = profile_for(cfg.fruit, blob.type).diameter_m * f.K.fx / z_vis;
+  const FruitProfile& profile = profile_for(cfg.fruit, blob.type);
+  const double prior_px = profile.diameter_m * f.K.fx / z_vis;
 
   // Eq. (crop): the ROI D'_M, and what stands in front of the fruit in it.
   const cv::Rect roi = choose_roi(blob.bbox, prior_px, cfg.roi);
@@ -102,12 +151,11 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
   cin.depth_m = crop_roi(f.depth_m, roi);
   cin.fruit_depth_m = z_vis;
   cin.expected_diameter_px = prior_px;
-  cin.occluder_mask = occluder_mask(cin.depth_m, cin.visible_mask, roi, f.bgr.size(), z_vis,
-                                    0.5 * profile_for(cfg.fruit, blob.type).diameter_m, prior_px, cfg.occluder);
+  cin.occluder_mask = occluder_mask(cin.depth_m, cin.visible_mask, roi, f.bgr.size(), z_vis, 0.5 * profile.diameter_m,
+                                    prior_px, cfg.occluder);
 
   // Sec. IV-B: the completed fruit M-hat', reinserted by r.
-  const CompletionOutput cout = completion.complete(cin);
-  cv::Mat full_roi = cout.full_mask.empty() ? cin.visible_mask.clone() : cout.full_mask;
+  const cv::Mat full_roi = checked_completion(cin, completion, profile, f.K, cfg);
 
   // Sec. V-A: occlusion ratio and view gradient.
   const ViewGradient g = view_gradient(cin.visible_mask, full_roi, cfg.view_gradient);
@@ -122,15 +170,10 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
   fruit.view_gradient = g.o_f;
   fruit.visible_depth_m = z_vis;
   fruit.center_px = g.completed_centroid_px + Eigen::Vector2d(roi.x, roi.y);
-  const cv::Rect full_bb = cv::boundingRect(full_roi);
-  fruit.size_px = {double(full_bb.width), double(full_bb.height)};
-  // Fruit centre in 3D (docs/method.md): the depth at the completed centroid
-  // is often on the occluder, so take the visible median depth plus the
-  // fruit's radius along the ray.
-  const double radius_m = 0.25 * (fruit.size_px.x() / f.K.fx + fruit.size_px.y() / f.K.fy) * z_vis;
-  const double z_c = z_vis + radius_m;
-  fruit.center_m = backproject(f.K, fruit.center_px.x(), fruit.center_px.y(), z_c);
-  fruit.size_m = {fruit.size_px.x() * z_c / f.K.fx, fruit.size_px.y() * z_c / f.K.fy};
+  fruit.size_px = mask_size_px(full_roi);
+  fruit.center_m =
+      backproject(f.K, fruit.center_px.x(), fruit.center_px.y(), centre_depth_m(fruit.size_px, f.K, z_vis));
+  fruit.size_m = completed_size_m(fruit.size_px, f.K, z_vis);
   // Sec. VI-A: the view frustum.
   fruit.frustum = make_view_frustum(fruit.center_m, fruit.size_m, cfg.line_decision.frustum_margin);
   return fruit;

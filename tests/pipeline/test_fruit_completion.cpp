@@ -103,3 +103,59 @@ TEST_CASE("an empty visible mask completes to an empty mask", "[completion]") {
   const CompletionOutput out = EllipseCompletion().complete(in);
   CHECK(cv::countNonZero(out.full_mask) == 0);
 }
+
+namespace {
+
+// A learnt completion that overshoots or not: a disc of `scale` times the
+// expected fruit diameter around the visible part's centroid.
+class DiscCompletion : public CompletionEstimator {
+ public:
+  explicit DiscCompletion(double scale) : scale_(scale) {}
+  std::string name() const override { return "disc"; }
+  CompletionOutput complete(const CompletionInput& in) const override {
+    CompletionOutput out;
+    out.full_mask = cv::Mat::zeros(in.visible_mask.size(), CV_8UC1);
+    const cv::Moments m = cv::moments(in.visible_mask, true);
+    if (m.m00 <= 0) return out;
+    const cv::Point c(static_cast<int>(std::lround(m.m10 / m.m00)), static_cast<int>(std::lround(m.m01 / m.m00)));
+    cv::circle(out.full_mask, c, static_cast<int>(std::lround(0.5 * scale_ * in.expected_diameter_px)), 255, cv::FILLED);
+    return out;
+  }
+
+ private:
+  double scale_;
+};
+
+}  // namespace
+
+TEST_CASE("the size guard replaces a completion outside the profile's plausible range by the ellipse", "[completion]") {
+  // The orange is 76 mm across; the orange profile allows 55-110 mm.
+  const RayScene s = fruit_with_bar(0.018, 0.012);
+  const Rendered r = render(s);
+  const double true_d = 2 * 0.038;
+  PipelineConfig cfg;
+  const PipelineResult ellipse = run_pipeline(r.frame, cfg, EllipseCompletion(cfg.ellipse));
+  REQUIRE(ellipse.fruit.has_value());
+
+  // Twice a fruit's size (about 150 mm): the ellipse's completion instead.
+  const DiscCompletion overshoot(2.0);
+  const PipelineResult guarded = run_pipeline(r.frame, cfg, overshoot);
+  REQUIRE(guarded.fruit.has_value());
+  CHECK(std::abs(guarded.fruit->size_m.maxCoeff() - true_d) / true_d < 0.1);
+  CHECK(iou(guarded.fruit->mask_full, ellipse.fruit->mask_full) > 0.99);
+
+  // Without the guard the overshoot stays.
+  cfg.completion_guard.enabled = false;
+  const PipelineResult unguarded = run_pipeline(r.frame, cfg, overshoot);
+  REQUIRE(unguarded.fruit.has_value());
+  CHECK(unguarded.fruit->size_m.maxCoeff() > 1.8 * true_d);
+
+  // Inside the plausible range (about 100 mm here) the estimator's own mask
+  // is kept: the guard does not judge completions, only implausible sizes.
+  cfg.completion_guard.enabled = true;
+  const PipelineResult in_range = run_pipeline(r.frame, cfg, DiscCompletion(1.3));
+  REQUIRE(in_range.fruit.has_value());
+  const double d = in_range.fruit->size_m.maxCoeff();
+  CHECK(d > 1.2 * true_d);
+  CHECK(d < cfg.fruit.orange.max_diameter_m);
+}
