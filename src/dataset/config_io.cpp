@@ -43,6 +43,12 @@ template <class F> void visit(FruitSplitConfig& c, F&& f) {
   f("depth_noise_per_m2", c.depth_noise_per_m2);
   f("min_part_area_disc", c.min_part_area_disc);
 }
+template <class F> void visit(RequestSphereConfig& c, F&& f) {
+  f("enabled", c.enabled); f("window_radii", c.window_radii); f("iterations", c.iterations);
+  f("inlier_m", c.inlier_m); f("inlier_per_m2", c.inlier_per_m2); f("min_support_disc", c.min_support_disc);
+  f("min_colour_share", c.min_colour_share);
+  f("max_rms_vs_plane", c.max_rms_vs_plane); f("max_behind_share", c.max_behind_share); f("max_points", c.max_points);
+}
 template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("apple", c.apple); f("lemon", c.lemon); f("orange", c.orange);
   f("apple_green", c.apple_green); f("lemon_green", c.lemon_green); f("orange_green", c.orange_green);
@@ -59,7 +65,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("max_candidates", c.max_candidates); f("open_kernel_px", c.open_kernel_px);
   f("merge_depth_m", c.merge_depth_m); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
   f("request_window_diameters", c.request_window_diameters);
-  f("split", c.split); f("shape", c.shape);
+  f("split", c.split); f("shape", c.shape); f("request_sphere", c.request_sphere);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {
   f("d_roi_px", c.d_roi_px); f("adaptive_scale", c.adaptive_scale);
@@ -128,7 +134,7 @@ template <class F> void visit(PushConfig& c, F&& f) {
 template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("occluded_first", c.occluded_first); f("occluded_weight", c.occluded_weight);
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("border_weight", c.border_weight);
-  f("centre_window_share", c.centre_window_share);
+  f("centre_window_share", c.centre_window_share); f("centre_sphere", c.centre_sphere);
 }
 template <class F> void visit(LineSupportConfig& c, F&& f) {
   f("enabled", c.enabled); f("sample_step_m", c.sample_step_m); f("offset_near_m", c.offset_near_m);

@@ -17,6 +17,35 @@ namespace pushview {
 
 class LineEstimator;  // pipeline/line_estimator.hpp
 
+// A requested target (target_px) that no colour search finds is looked for
+// in the depth alone: a sphere of a plausible fruit radius (the profiles'
+// min/max diameters, widened by 10 %) whose projected disc holds the pixel,
+// among the depth readings in any fruit window (ripe or green, so leaves
+// too) within window_radii of the largest radius around the pixel. RANSAC:
+// `iterations` readings drawn, each with its surface normal and four radii
+// giving a centre; a hypothesis scores the readings on it less those behind
+// it; the best are refined by least squares. Its readings within
+// inlier_m + inlier_per_m2 z^2 of the sphere are the visible fruit, kept when
+// they cover min_support_disc of the sphere's disc and min_colour_share of
+// its readings of any colour (the surface is of fruit colour), fit it better than a
+// plane (rms <= max_rms_vs_plane of the plane's) and at most
+// max_behind_share of the readings within 0.8 of its silhouette lie behind
+// its surface (a fruit there would hide them). A caller who names a pixel
+// says a fruit is there; the colour of an unripe or shaded fruit among
+// leaves need not say so. enabled = false: no_fruit instead.
+// See docs/method.md, "A fruit found at the named pixel".
+struct RequestSphereConfig {
+  bool enabled = true;
+  double window_radii = 2.5;
+  int iterations = 300;
+  double inlier_m = 0.003, inlier_per_m2 = 0.003;  // stereo noise grows with z^2
+  double min_support_disc = 0.15;
+  double min_colour_share = 0.6;
+  double max_rms_vs_plane = 0.7;
+  double max_behind_share = 0.1;
+  int max_points = 2000;
+};
+
 // Sec. IV-A, partial fruit segmentation in HSV. OpenCV's HSV ranges: H in
 // [0, 180), S and V in [0, 255]. The hue window of a profile bounds where the
 // histogram peak is searched; the final thresholds come from the histogram
@@ -186,6 +215,7 @@ struct FruitSegmentationConfig {
   double request_window_diameters = 3.0;
   FruitSplitConfig split;
   FruitShapeConfig shape;
+  RequestSphereConfig request_sphere;
 };
 
 // Eq. (crop) and the map r: a square ROI centred on the segmented fruit.
@@ -450,6 +480,9 @@ struct TargetChoiceConfig {
   // histogram can be dominated by other fruit or the background), and its
   // fruits join the frame's. 0: the frame-wide search only.
   double centre_window_share = 0.5;
+  // And the depth sphere of fruit.request_sphere at the image centre joins
+  // them when no candidate holds the centre pixel.
+  bool centre_sphere = true;
 };
 
 struct PipelineConfig {

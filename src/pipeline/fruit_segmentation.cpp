@@ -597,10 +597,6 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
   return out;
 }
 
-namespace {
-
-// The depth around a pixel: the median valid reading in a square that grows
-// from about 2 cm at 1 m until it holds readings (nullopt: none in the image).
 std::optional<double> depth_near(const cv::Mat& depth_m, const Intrinsics& K, const cv::Point& p,
                                  const FruitSegmentationConfig& cfg) {
   const cv::Rect img(0, 0, depth_m.cols, depth_m.rows);
@@ -616,8 +612,6 @@ std::optional<double> depth_near(const cv::Mat& depth_m, const Intrinsics& K, co
   }
   return std::nullopt;
 }
-
-}  // namespace
 
 std::vector<FruitBlob> segment_fruit_near(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
                                           const FruitSegmentationConfig& cfg, std::optional<FruitType> type,

@@ -68,6 +68,12 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
                                                 const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
                                                 int max_candidates);
 
+// The depth around pixel `p`: the median reading within the fruit depth range
+// in a square that grows from about 2 cm at 1 m (0.02 fx px) until it holds
+// five; nullopt when the image holds none.
+std::optional<double> depth_near(const cv::Mat& depth_m, const Intrinsics& K, const cv::Point& p,
+                                 const FruitSegmentationConfig& cfg);
+
 // The fruits around a requested pixel `px` (image pixels): the same search
 // on a window of cfg.request_window_diameters times the largest plausible
 // diameter at the depth around `px` (histograms of that window only), the

@@ -10,6 +10,7 @@
 
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
+#include "pipeline/fruit_at_pixel.hpp"
 #include "pipeline/fruit_segmentation.hpp"
 #include "pipeline/hough2d.hpp"
 #include "pipeline/hough3d.hpp"
@@ -257,6 +258,18 @@ void add_centre_window_fruits(std::vector<FruitBlob>& candidates, const cv::Mat&
   }
 }
 
+// The depth sphere at the image centre (target.centre_sphere) when no
+// candidate's visible part holds the centre pixel.
+void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
+                       const PipelineConfig& cfg, std::optional<FruitType> type) {
+  const cv::Point2d centre(0.5 * (f.bgr.cols - 1), 0.5 * (f.bgr.rows - 1));
+  const cv::Point p(static_cast<int>(std::lround(centre.x)), static_cast<int>(std::lround(centre.y)));
+  for (const FruitBlob& c : candidates)
+    if (c.mask.at<uchar>(p)) return;
+  if (std::optional<FruitBlob> b = fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type, centre))
+    if (static_cast<int>(candidates.size()) < kMaxRequestCandidates) candidates.push_back(std::move(*b));
+}
+
 }  // namespace
 
 PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const CompletionEstimator& completion) {
@@ -279,6 +292,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   // fruit's there (fruit.request_window_diameters).
   std::vector<FruitBlob> candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, cfg.fruit, type, max_candidates);
   if (!cfg.target_px) add_centre_window_fruits(candidates, hsv, f, cfg, type, max_candidates);
+  if (!cfg.target_px && cfg.target.centre_sphere) add_centre_sphere(candidates, hsv, f, cfg, type);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob =
@@ -287,6 +301,14 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     candidates = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type,
                                     cv::Point2d(cfg.target_px->x(), cfg.target_px->y()), max_candidates);
     blob = requested_target(candidates, *cfg.target_px, f, cfg);
+  }
+  if (cfg.target_px && !blob) {
+    // No colour search finds it: a fruit-sized sphere in the depth there.
+    if (std::optional<FruitBlob> b = fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type,
+                                                     cv::Point2d(cfg.target_px->x(), cfg.target_px->y()))) {
+      candidates.push_back(std::move(*b));
+      blob = &candidates.back();
+    }
   }
   clock.lap("target_choice");
   if (!blob) {

@@ -1,6 +1,8 @@
 // Target choice (docs/method.md, "Target choice"): the camera is aimed at
 // the fruit of interest, so without a requested pixel the central window is
-// searched again with its own histograms (target.centre_window_share). A
+// searched again with its own histograms (target.centre_window_share), and
+// a fruit-sized sphere in the depth at the centre joins the candidates
+// (target.centre_sphere). A
 // frame-wide hue histogram dominated by other fruit derives a band that
 // misses the aimed-at fruit's own red; the window's histogram does not.
 #include <catch2/catch.hpp>
@@ -41,6 +43,10 @@ TEST_CASE("the aimed-at fruit of a hue the frame's other fruit outnumber is foun
     CHECK(target_id(cfg) == 0);
     // The frame-wide search alone takes one of the edge apples (or none).
     cfg.target.centre_window_share = 0;
+    cfg.target.centre_sphere = false;
     CHECK(target_id(cfg) != 0);
+    // The depth sphere at the image centre finds it without the window.
+    cfg.target.centre_sphere = true;
+    CHECK(target_id(cfg) == 0);
   }
 }

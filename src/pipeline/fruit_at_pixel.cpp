@@ -1,0 +1,301 @@
+// A fruit at a requested pixel from the depth alone: RANSAC on a sphere of a
+// plausible fruit radius (see fruit_at_pixel.hpp; docs/method.md, "A fruit
+// found at the named pixel").
+#include "pipeline/fruit_at_pixel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/fruit_shape.hpp"
+
+namespace pushview {
+namespace {
+
+constexpr unsigned kSeed = 20261215;  // fixed: the same frame gives the same fruit
+constexpr int kRadii = 4;             // radii tried per reading, r_lo to r_hi
+constexpr int kMinPoints = 20;        // readings needed before a sphere is tried
+constexpr int kMaxHypotheses = 6;     // distinct spheres judged, most inliers first
+constexpr double kCoreRadii = 0.8;    // the free-space test's share of the silhouette
+
+struct Sphere {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double r = 0;
+};
+
+struct Search {
+  std::vector<FruitType> types;
+  double r_lo = 0, r_hi = 0;  // plausible radii, widened by 10 %
+};
+
+Search search_for(const FruitSegmentationConfig& cfg, std::optional<FruitType> type) {
+  Search s;
+  s.types = type ? std::vector<FruitType>{*type}
+                 : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
+  double d_lo = 1e9, d_hi = 0;
+  for (FruitType t : s.types)
+    for (const FruitProfile* p : {&profile_for(cfg, t), &green_profile_for(cfg, t)})
+      d_lo = std::min(d_lo, p->min_diameter_m), d_hi = std::max(d_hi, p->max_diameter_m);
+  s.r_lo = 0.45 * d_lo, s.r_hi = 0.55 * d_hi;
+  return s;
+}
+
+// A profile's whole window (not the histogram's band): the colour search
+// found nothing, so any pixel a fruit of these types could show counts.
+HueBand window_of(const FruitProfile& p) { return {p.hue_lo, p.hue_hi, p.sat_min, p.val_min}; }
+
+cv::Mat colour_windows(const cv::Mat& hsv, const FruitSegmentationConfig& cfg, const std::vector<FruitType>& types) {
+  cv::Mat m = cv::Mat::zeros(hsv.size(), CV_8UC1);
+  for (FruitType t : types) m |= band_mask(hsv, window_of(profile_for(cfg, t))) | band_mask(hsv, window_of(green_profile_for(cfg, t)));
+  return m;
+}
+
+// On the sphere's camera-facing side: the centre lies beyond the point.
+bool facing(const Sphere& s, const Eigen::Vector3d& p) { return (s.c - p).dot(p) > 0; }
+
+class SphereSearch {
+ public:
+  SphereSearch(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K, const FruitSegmentationConfig& cfg,
+               const Search& search, const cv::Point& px, const cv::Rect& win)
+      : depth_(depth_m), K_(K), rc_(cfg.request_sphere), s_(search), px_(px), win_(win) {
+    valid_ = (depth_m > cfg.min_depth_m) & (depth_m < cfg.max_depth_m);
+    colour_ = cv::Mat::zeros(hsv.size(), CV_8UC1);
+    colour_windows(hsv(win), cfg, search.types).copyTo(colour_(win));
+    colour_ &= valid_;
+  }
+
+  // RANSAC hypotheses that pass the plausibility checks, best first (the
+  // readings on the sphere less those behind it), at most kMaxHypotheses
+  // with centres apart by half a radius. A hypothesis is one fruit-coloured
+  // reading, its surface normal and a radius: the centre lies a radius
+  // behind the surface along the normal. Four-point spheres through a
+  // noisy cap of a few centimetres are too unstable to find a fruit.
+  std::vector<Sphere> ransac() const {
+    std::vector<Eigen::Vector3d> pts, seen;  // fruit-coloured readings; every reading
+    std::vector<cv::Point> pix;              // the pixels of pts
+    const int n = cv::countNonZero(valid_(win_));
+    const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(n) / std::max(1, rc_.max_points)))));
+    for (int r = win_.y; r < win_.y + win_.height; r += stride)
+      for (int c = win_.x; c < win_.x + win_.width; c += stride) {
+        if (!valid_.at<uchar>(r, c)) continue;
+        seen.push_back(backproject(K_, c, r, depth_.at<float>(r, c)));
+        if (colour_.at<uchar>(r, c)) pts.push_back(seen.back()), pix.emplace_back(c, r);
+      }
+    if (static_cast<int>(pts.size()) < kMinPoints) return {};
+    std::mt19937 rng(kSeed);
+    std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+    std::vector<std::pair<int, Sphere>> scored;
+    for (int it = 0; it < rc_.iterations; ++it) {
+      const size_t i = pick(rng);
+      const std::optional<Eigen::Vector3d> normal = normal_at(pix[i], pts[i]);
+      if (!normal) continue;
+      for (int k = 0; k < kRadii; ++k) {
+        const double radius = s_.r_lo + (s_.r_hi - s_.r_lo) * k / (kRadii - 1);
+        const Sphere s{pts[i] - radius * *normal, radius};
+        if (!plausible(s)) continue;
+        int count = 0;
+        for (const auto& p : pts) count += on_sphere(s, p) ? 1 : 0;
+        if (count < kMinPoints) continue;
+        // A sphere there would hide what lies behind it: readings behind
+        // its surface refute it (a cap through leaves in front of a fruit).
+        for (const auto& p : seen) count -= behind(s, p) ? 1 : 0;
+        if (count >= kMinPoints) scored.emplace_back(count, s);
+      }
+    }
+    std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<Sphere> out;
+    for (const auto& [count, s] : scored) {
+      bool near = false;
+      for (const Sphere& o : out) near = near || (o.c - s.c).norm() < 0.5 * std::min(o.r, s.r);
+      if (!near) out.push_back(s);
+      if (static_cast<int>(out.size()) >= kMaxHypotheses) break;
+    }
+    return out;
+  }
+
+  // The readings of the window on the sphere, within its projected disc:
+  // those of fruit colour (the mask), and how many of any colour.
+  cv::Mat mask_on(const Sphere& s, int* any_colour = nullptr) const {
+    cv::Mat m = cv::Mat::zeros(depth_.size(), CV_8UC1);
+    const Eigen::Vector2d c_px = project_px(K_, s.c);
+    const double r_px = s.r * K_.fx / s.c.z();
+    int any = 0;
+    for (int r = win_.y; r < win_.y + win_.height; ++r)
+      for (int c = win_.x; c < win_.x + win_.width; ++c) {
+        if (!valid_.at<uchar>(r, c) || std::hypot(c - c_px.x(), r - c_px.y()) > r_px) continue;
+        if (!on_sphere(s, backproject(K_, c, r, depth_.at<float>(r, c)))) continue;
+        ++any;
+        if (colour_.at<uchar>(r, c)) m.at<uchar>(r, c) = 255;
+      }
+    if (any_colour) *any_colour = any;
+    return m;
+  }
+
+  // Share of the readings inside the sphere's projected disc that lie
+  // behind its surface (see `behind`).
+  double behind_share(const Sphere& s) const {
+    int inside = 0, hidden = 0;
+    for (int r = win_.y; r < win_.y + win_.height; ++r)
+      for (int c = win_.x; c < win_.x + win_.width; ++c) {
+        if (!valid_.at<uchar>(r, c)) continue;
+        const Eigen::Vector3d p = backproject(K_, c, r, depth_.at<float>(r, c));
+        if (!in_core(s, p)) continue;
+        ++inside;
+        hidden += behind(s, p) ? 1 : 0;
+      }
+    return inside > 0 ? double(hidden) / inside : 1.0;
+  }
+
+  double max_radius() const { return s_.r_hi; }
+
+  // A radius a fruit can have, and a projected disc that holds the pixel.
+  bool plausible(const Sphere& s) const {
+    if (s.r < s_.r_lo || s.r > s_.r_hi || s.c.z() <= s.r) return false;
+    const Eigen::Vector2d c_px = project_px(K_, s.c);
+    return std::hypot(c_px.x() - px_.x, c_px.y() - px_.y) <= s.r * K_.fx / s.c.z();
+  }
+
+ private:
+  double tolerance(const Eigen::Vector3d& p) const { return rc_.inlier_m + rc_.inlier_per_m2 * p.z() * p.z(); }
+
+  bool on_sphere(const Sphere& s, const Eigen::Vector3d& p) const {
+    return std::abs((p - s.c).norm() - s.r) <= tolerance(p) && facing(s, p);
+  }
+
+  // On a ray through the inner kCoreRadii of the sphere's silhouette (its
+  // rim blurs into the background in a real sensor)?
+  static bool in_core(const Sphere& s, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = p.normalized();
+    const double along = d.dot(s.c);
+    return (s.c - along * d).norm() <= kCoreRadii * s.r && along > 0;
+  }
+
+  // Farther than the sphere's front surface on its ray, by the tolerance.
+  bool behind(const Sphere& s, const Eigen::Vector3d& p) const {
+    if (!in_core(s, p)) return false;
+    const Eigen::Vector3d d = p.normalized();
+    const double along = d.dot(s.c);
+    const double front = along - std::sqrt(std::max(0.0, along * along - (s.c.squaredNorm() - s.r * s.r)));
+    return p.norm() > front + 2 * tolerance(p);
+  }
+
+  // The surface normal at a reading, towards the camera, from the
+  // readings a fifth of the smallest fruit radius to each side (all four
+  // on one surface: within that distance plus the tolerance in depth).
+  std::optional<Eigen::Vector3d> normal_at(const cv::Point& q, const Eigen::Vector3d& p) const {
+    const int k = std::max(2, static_cast<int>(std::lround(0.2 * s_.r_lo * K_.fx / p.z())));
+    Eigen::Vector3d side[4];
+    const cv::Point steps[4] = {{k, 0}, {-k, 0}, {0, k}, {0, -k}};
+    const double reach = 0.2 * s_.r_lo * 2 + tolerance(p);
+    for (int j = 0; j < 4; ++j) {
+      const cv::Point t = q + steps[j];
+      if (!win_.contains(t) || !valid_.at<uchar>(t)) return std::nullopt;
+      side[j] = backproject(K_, t.x, t.y, depth_.at<float>(t));
+      if (std::abs(side[j].z() - p.z()) > reach) return std::nullopt;
+    }
+    Eigen::Vector3d nrm = (side[0] - side[1]).cross(side[2] - side[3]);
+    if (!(nrm.norm() > 0)) return std::nullopt;
+    nrm.normalize();
+    if (nrm.dot(p) > 0) nrm = -nrm;
+    return nrm;
+  }
+
+  const cv::Mat& depth_;
+  const Intrinsics& K_;
+  const RequestSphereConfig& rc_;
+  const Search& s_;
+  cv::Point px_;
+  cv::Rect win_;
+  cv::Mat valid_;   // readings in the fruit depth range
+  cv::Mat colour_;  // window pixels in a fruit window with a reading in the depth range
+};
+
+struct Found {
+  Sphere sphere;
+  cv::Mat mask;
+};
+
+// A hypothesis refined by least squares on its inliers (kept when still a
+// plausible fruit) and accepted when its readings cover min_support_disc of
+// its disc and fit it better than a plane (a leaf fits a plane as well).
+std::optional<Found> judge(const SphereSearch& finder, const Sphere& s, const cv::Mat& depth_m, const Intrinsics& K,
+                           const cv::Rect& win, const RequestSphereConfig& rc) {
+  Found f{s, finder.mask_on(s)};
+  SphereFit fit = fit_depth_sphere(f.mask, depth_m, win, K);
+  if (fit.valid) {
+    // The readings are a larger sphere's (a ball): no fruit.
+    if (fit.radius_m > finder.max_radius()) return std::nullopt;
+    const Sphere refined{fit.center_m, fit.radius_m};
+    if (finder.plausible(refined)) {
+      cv::Mat m = finder.mask_on(refined);
+      const SphereFit again = fit_depth_sphere(m, depth_m, win, K);
+      if (again.valid) f = {refined, m}, fit = again;
+    }
+  }
+  const double r_px = f.sphere.r * K.fx / f.sphere.c.z();
+  if (!fit.valid || fit.radius_m > finder.max_radius()) return std::nullopt;
+  int on_sphere = 0;
+  const double area = cv::countNonZero(finder.mask_on(f.sphere, &on_sphere));
+  if (area < rc.min_support_disc * CV_PI * r_px * r_px) return std::nullopt;
+  // A fruit's surface is of fruit colour, not a bark or trunk surface with
+  // a few pixels that happen to pass a window.
+  if (area < rc.min_colour_share * on_sphere) return std::nullopt;
+  if (fit.rms_m > rc.max_rms_vs_plane * fit.plane_rms_m) return std::nullopt;
+  if (finder.behind_share(f.sphere) > rc.max_behind_share) return std::nullopt;
+  return f;
+}
+
+FruitType type_by_colour(const cv::Mat& hsv, const cv::Mat& mask, const FruitSegmentationConfig& cfg,
+                         const std::vector<FruitType>& types) {
+  FruitType best = types.front();
+  int best_count = -1;
+  for (FruitType t : types) {
+    const int count = cv::countNonZero(colour_windows(hsv, cfg, {t}) & mask);
+    if (count > best_count) best = t, best_count = count;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
+                                         const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
+                                         const cv::Point2d& px) {
+  const RequestSphereConfig& rc = cfg.request_sphere;
+  const cv::Point p(static_cast<int>(std::lround(px.x)), static_cast<int>(std::lround(px.y)));
+  const cv::Rect img(0, 0, hsv.cols, hsv.rows);
+  if (!rc.enabled || !img.contains(p)) return std::nullopt;
+  const std::optional<double> z = depth_near(depth_m, K, p, cfg);
+  if (!z) return std::nullopt;
+  const Search search = search_for(cfg, type);
+  const int half = static_cast<int>(std::ceil(rc.window_radii * search.r_hi * K.fx / *z));
+  const cv::Rect win = cv::Rect(p.x - half, p.y - half, 2 * half + 1, 2 * half + 1) & img;
+  const SphereSearch finder(hsv, depth_m, K, cfg, search, p, win);
+  std::optional<Found> found;
+  for (const Sphere& s : finder.ransac())
+    if ((found = judge(finder, s, depth_m, K, win, rc))) break;
+  if (!found) return std::nullopt;
+  const cv::Mat& mask = found->mask;
+  const double area = cv::countNonZero(mask);
+
+  FruitBlob b;
+  b.bbox = cv::boundingRect(mask);
+  b.type = type ? *type : type_by_colour(hsv(b.bbox), mask(b.bbox), cfg, search.types);
+  b.mask = mask;
+  b.area_px = area;
+  std::vector<float> zs;
+  for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
+    for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
+      if (mask.at<uchar>(r, c)) zs.push_back(depth_m.at<float>(r, c));
+  std::nth_element(zs.begin(), zs.begin() + static_cast<long>(zs.size() / 2), zs.end());
+  b.depth_median_m = zs[zs.size() / 2];
+  b.band = window_of(profile_for(cfg, b.type));
+  b.score = area;
+  return b;
+}
+
+}  // namespace pushview

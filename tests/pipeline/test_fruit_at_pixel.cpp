@@ -1,0 +1,114 @@
+// Target choice with a requested pixel, the depth fallback
+// (fruit_at_pixel.hpp): a fruit-sized sphere in the depth at the pixel is
+// the fruit when no colour search finds one there; a flat leaf and a ball
+// twice a fruit's size are not.
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "pipeline/ellipse_completion.hpp"
+#include "pipeline/fruit_at_pixel.hpp"
+#include "pipeline/pipeline.hpp"
+#include "support/raycast.hpp"
+
+using namespace pushview;
+using namespace pushview::test;
+
+namespace {
+
+const cv::Vec3b kGreenApple{50, 200, 170};      // yellow-green (OpenCV hue ~36)
+const cv::Vec3b kLeafYellowGreen{40, 150, 120};  // a leaf of nearly the same hue
+
+// A green apple of radius 36 mm at pixel (u, v), depth z, behind two leaves
+// of its hue that cross it (its visible part is far from convex), with
+// leaves beside it and stereo-like depth noise.
+Rendered apple_behind_leaves(const Intrinsics& K, double u, double v, double z) {
+  RayScene s;
+  s.K = K;
+  s.background_z = 2.0;
+  const Eigen::Vector3d c = backproject(K, u, v, z);
+  s.ellipsoids.push_back({c, {0.036, 0.036, 0.036}, kGreenApple});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(-0.02, -0.012, -0.05), {0.05, 0.012, 0.0015}, kLeafYellowGreen});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(0.015, 0.02, -0.06), {0.012, 0.05, 0.0015}, kLeafYellowGreen});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(-0.10, 0.03, 0.02), {0.045, 0.022, 0.0015}, kLeafYellowGreen});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(0.10, -0.04, 0.04), {0.022, 0.045, 0.0015}, kLeafYellowGreen});
+  Rendered r = render(s);
+  std::mt19937 rng(7);
+  add_depth_noise(r.frame.depth_m, rng, 0.002);
+  return r;
+}
+
+double share_on(const cv::Mat& mask, const cv::Mat& truth) {
+  const double n = cv::countNonZero(mask);
+  return n > 0 ? cv::countNonZero(mask & truth) / n : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("a fruit-sized sphere at the named pixel is the fruit, on a D435 and a 240x240 crop of a 1920x1080 camera",
+          "[fruit][target]") {
+  const Intrinsics cams[] = {centred_camera(640, 480, 615.0), centred_camera(240, 240, 917.0)};
+  for (const Intrinsics& K : cams) {
+    const double u = 0.5 * K.width + 4, v = 0.5 * K.height - 3;
+    const Rendered r = apple_behind_leaves(K, u, v, 0.7);
+    cv::Mat hsv;
+    cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+    const cv::Mat apple = r.ids == 0;
+    INFO("camera " << K.width << "x" << K.height);
+    PipelineConfig cfg;
+    const std::optional<FruitBlob> b = fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {u, v});
+    REQUIRE(b.has_value());
+    CHECK(share_on(b->mask, apple) >= 0.95);
+    CHECK(iou(b->mask, apple) >= 0.75);
+    // The visible part's median depth: the front half of a 36 mm sphere.
+    CHECK(b->depth_median_m > 0.7 - 0.036);
+    CHECK(b->depth_median_m < 0.7 - 0.01);
+    // Off the fruit by more than its radius: nothing there.
+    const double far_u = u + 3.0 * 0.036 * K.fx / 0.7;
+    CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {far_u, v}).has_value());
+    cfg.fruit.request_sphere.enabled = false;
+    CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {u, v}).has_value());
+  }
+}
+
+TEST_CASE("a flat leaf and a ball twice a fruit's size at the named pixel are no fruit", "[fruit][target]") {
+  const Intrinsics K = centred_camera(640, 480, 615.0);
+  RayScene s;
+  s.K = K;
+  s.background_z = 2.0;
+  s.ellipsoids.push_back({backproject(K, 200, 240, 0.7), {0.045, 0.04, 0.0015}, kLeafYellowGreen});  // leaf
+  s.ellipsoids.push_back({backproject(K, 450, 240, 0.9), {0.08, 0.08, 0.08}, kGreenApple});         // ball
+  Rendered r = render(s);
+  std::mt19937 rng(3);
+  add_depth_noise(r.frame.depth_m, rng, 0.002);
+  cv::Mat hsv;
+  cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+  const PipelineConfig cfg;
+  CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {200, 240}).has_value());
+  CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {450, 240}).has_value());
+}
+
+TEST_CASE("the pipeline falls back on the depth sphere at a named pixel, or at the centre, that the colour search misses",
+          "[fruit][target]") {
+  const Intrinsics K = centred_camera(640, 480, 615.0);
+  const Rendered r = apple_behind_leaves(K, 330, 236, 0.7);
+  PipelineConfig cfg;
+  cfg.fruit.green_cultivars = false;  // the ripe colours only: no colour search sees a green apple
+  const EllipseCompletion ellipse(cfg.ellipse);
+  // No pixel named: the sphere at the image centre (the camera is aimed at the fruit).
+  const PipelineResult aimed = run_pipeline(r.frame, cfg, ellipse);
+  REQUIRE(aimed.fruit.has_value());
+  CHECK(share_on(aimed.fruit->mask_visible, r.ids == 0) >= 0.95);
+  cfg.target.centre_sphere = false;
+  CHECK(run_pipeline(r.frame, cfg, ellipse).status == Status::NoFruit);
+  cfg.target_px = Eigen::Vector2d(330, 236);
+  const PipelineResult named = run_pipeline(r.frame, cfg, ellipse);
+  REQUIRE(named.fruit.has_value());
+  CHECK(share_on(named.fruit->mask_visible, r.ids == 0) >= 0.95);
+  const double d = named.fruit->size_m.maxCoeff();
+  CHECK(std::abs(d - 0.072) / 0.072 <= 0.10);
+  cfg.fruit.request_sphere.enabled = false;
+  CHECK(run_pipeline(r.frame, cfg, ellipse).status == Status::NoFruit);
+}
