@@ -272,7 +272,9 @@ std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& dept
   const std::optional<double> z = depth_near(depth_m, K, p, cfg);
   if (!z) return std::nullopt;
   const Search search = search_for(cfg, type);
-  const int half = static_cast<int>(std::ceil(rc.window_radii * search.r_hi * K.fx / *z));
+  // Clamped before the cast: a huge window_radii must not overflow an int.
+  const double want = std::ceil(rc.window_radii * search.r_hi * K.fx / *z);
+  const int half = static_cast<int>(std::clamp(want, 1.0, double(std::max(hsv.cols, hsv.rows))));
   const cv::Rect win = cv::Rect(p.x - half, p.y - half, 2 * half + 1, 2 * half + 1) & img;
   const SphereSearch finder(hsv, depth_m, K, cfg, search, p, win);
   std::optional<Found> found;

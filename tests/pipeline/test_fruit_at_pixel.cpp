@@ -112,3 +112,22 @@ TEST_CASE("the pipeline falls back on the depth sphere at a named pixel, or at t
   cfg.fruit.request_sphere.enabled = false;
   CHECK(run_pipeline(r.frame, cfg, ellipse).status == Status::NoFruit);
 }
+
+TEST_CASE("the depth sphere search copes with no depth, a corner pixel, a tiny image and a huge window", "[fruit][target]") {
+  const Intrinsics K = centred_camera(640, 480, 615.0);
+  Rendered r = apple_behind_leaves(K, 320, 240, 0.7);
+  cv::Mat hsv;
+  cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+  PipelineConfig cfg;
+  const cv::Mat no_depth = cv::Mat::zeros(r.frame.depth_m.size(), CV_32FC1);
+  CHECK_FALSE(fruit_sphere_at(hsv, no_depth, K, cfg.fruit, std::nullopt, {320, 240}).has_value());
+  CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {0, 0}).has_value());
+  CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {-5, 900}).has_value());
+  const cv::Rect tiny(312, 232, 16, 16);
+  Intrinsics Kt = K;
+  Kt.width = Kt.height = 16, Kt.cx -= tiny.x, Kt.cy -= tiny.y;
+  CHECK_NOTHROW(fruit_sphere_at(hsv(tiny).clone(), r.frame.depth_m(tiny).clone(), Kt, cfg.fruit, std::nullopt, {8, 8}));
+  // A window beyond any int: clamped to the image, not undefined.
+  cfg.fruit.request_sphere.window_radii = 1e12;
+  CHECK_NOTHROW(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {320, 240}));
+}
