@@ -174,7 +174,8 @@ class SphereSearch {
     return (s.c - along * d).norm() <= kCoreRadii * s.r && along > 0;
   }
 
-  // Farther than the sphere's front surface on its ray, by the tolerance.
+  // Farther than the sphere's front surface on its ray, by twice the
+  // tolerance (the sensor's noise on both).
   bool behind(const Sphere& s, const Eigen::Vector3d& p) const {
     if (!in_core(s, p)) return false;
     const Eigen::Vector3d d = p.normalized();
@@ -216,34 +217,40 @@ class SphereSearch {
 
 struct Found {
   Sphere sphere;
-  cv::Mat mask;
+  cv::Mat mask;         // its fruit-coloured readings
+  int any_colour = 0;   // its readings of any colour
 };
 
-// A hypothesis refined by least squares on its inliers (kept when still a
-// plausible fruit) and accepted when its readings cover min_support_disc of
-// its disc and fit it better than a plane (a leaf fits a plane as well).
+Found readings_on(const SphereSearch& finder, const Sphere& s) {
+  Found f{s, cv::Mat(), 0};
+  f.mask = finder.mask_on(s, &f.any_colour);
+  return f;
+}
+
+// A hypothesis refined by least squares on its readings (kept when still a
+// plausible fruit), then accepted when the fit's radius is no larger than a
+// fruit's (a ball), its fruit-coloured readings cover min_support_disc of
+// its disc and min_colour_share of its readings, it fits them better than a
+// plane (a leaf) and few readings lie behind it.
 std::optional<Found> judge(const SphereSearch& finder, const Sphere& s, const cv::Mat& depth_m, const Intrinsics& K,
                            const cv::Rect& win, const RequestSphereConfig& rc) {
-  Found f{s, finder.mask_on(s)};
+  Found f = readings_on(finder, s);
   SphereFit fit = fit_depth_sphere(f.mask, depth_m, win, K);
   if (fit.valid) {
-    // The readings are a larger sphere's (a ball): no fruit.
-    if (fit.radius_m > finder.max_radius()) return std::nullopt;
     const Sphere refined{fit.center_m, fit.radius_m};
     if (finder.plausible(refined)) {
-      cv::Mat m = finder.mask_on(refined);
-      const SphereFit again = fit_depth_sphere(m, depth_m, win, K);
-      if (again.valid) f = {refined, m}, fit = again;
+      Found g = readings_on(finder, refined);
+      const SphereFit again = fit_depth_sphere(g.mask, depth_m, win, K);
+      if (again.valid) f = std::move(g), fit = again;
     }
   }
-  const double r_px = f.sphere.r * K.fx / f.sphere.c.z();
   if (!fit.valid || fit.radius_m > finder.max_radius()) return std::nullopt;
-  int on_sphere = 0;
-  const double area = cv::countNonZero(finder.mask_on(f.sphere, &on_sphere));
+  const double r_px = f.sphere.r * K.fx / f.sphere.c.z();
+  const double area = cv::countNonZero(f.mask);
   if (area < rc.min_support_disc * CV_PI * r_px * r_px) return std::nullopt;
   // A fruit's surface is of fruit colour, not a bark or trunk surface with
   // a few pixels that happen to pass a window.
-  if (area < rc.min_colour_share * on_sphere) return std::nullopt;
+  if (area < rc.min_colour_share * f.any_colour) return std::nullopt;
   if (fit.rms_m > rc.max_rms_vs_plane * fit.plane_rms_m) return std::nullopt;
   if (finder.behind_share(f.sphere) > rc.max_behind_share) return std::nullopt;
   return f;
