@@ -18,6 +18,7 @@
 #include "pcl_lines/ransac_lines.hpp"
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
+#include "pipeline/fruit_at_pixel.hpp"
 #include "pipeline/fruit_segmentation.hpp"
 #include "pipeline/hough2d.hpp"
 #include "pipeline/hough3d.hpp"
@@ -109,13 +110,19 @@ void bm_stage(benchmark::State& st, const Frame* f, int stage) {
         break;
       }
       case 8: benchmark::DoNotOptimize(RansacLines(cfg.ransac).detect(segs2d, branch, f->depth_m, f->K)); break;
+      case 9: {  // the depth sphere at the image centre (target.centre_sphere)
+        const cv::Point2d centre(0.5 * (f->bgr.cols - 1), 0.5 * (f->bgr.rows - 1));
+        benchmark::DoNotOptimize(fruit_sphere_at(hsv, f->depth_m, f->K, cfg.fruit, std::nullopt, centre));
+        break;
+      }
     }
   }
 }
 
 const char* kStages[] = {"hsv", "fruit_segmentation", "completion_ellipse", "view_gradient",
                          "branch_segmentation", "hough2d", "hough3d", "line_decision_push",
-                         "ransac_lines"};  // the RANSAC baseline beside hough3d (src/pcl_lines)
+                         "ransac_lines",   // the RANSAC baseline beside hough3d (src/pcl_lines)
+                         "centre_sphere"};  // fruit_at_pixel.hpp at the image centre
 
 }  // namespace
 
@@ -139,7 +146,7 @@ int main(int argc, char** argv) {
   }
   for (const auto& f : frames()) {
     benchmark::RegisterBenchmark(("pipeline/" + f.name).c_str(), bm_pipeline, &f.frame)->Unit(benchmark::kMillisecond);
-    for (int s = 0; s < 9; ++s)
+    for (int s = 0; s < 10; ++s)
       benchmark::RegisterBenchmark(("stage/" + std::string(kStages[s]) + "/" + f.name).c_str(), bm_stage, &f.frame, s)
           ->Unit(benchmark::kMillisecond);
   }

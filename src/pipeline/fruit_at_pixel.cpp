@@ -21,6 +21,7 @@ constexpr int kRadii = 4;             // radii tried per reading, r_lo to r_hi
 constexpr int kMinPoints = 20;        // readings needed before a sphere is tried
 constexpr int kMaxHypotheses = 6;     // distinct spheres judged, most inliers first
 constexpr double kCoreRadii = 0.8;    // the free-space test's share of the silhouette
+constexpr uchar kNone = 0, kReading = 1, kColoured = 2;  // a sample cell's state
 
 struct Sphere {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -62,10 +63,80 @@ class SphereSearch {
   SphereSearch(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K, const FruitSegmentationConfig& cfg,
                const Search& search, const cv::Point& px, const cv::Rect& win)
       : depth_(depth_m), K_(K), rc_(cfg.request_sphere), s_(search), px_(px), win_(win) {
-    valid_ = (depth_m > cfg.min_depth_m) & (depth_m < cfg.max_depth_m);
+    // Only the window is ever read: the masks are filled there alone.
+    valid_ = cv::Mat::zeros(depth_m.size(), CV_8UC1);
+    cv::Mat in_range = (depth_m(win) > cfg.min_depth_m) & (depth_m(win) < cfg.max_depth_m);
+    in_range.copyTo(valid_(win));
     colour_ = cv::Mat::zeros(hsv.size(), CV_8UC1);
-    colour_windows(hsv(win), cfg, search.types).copyTo(colour_(win));
-    colour_ &= valid_;
+    cv::Mat coloured = colour_windows(hsv(win), cfg, search.types) & in_range;
+    coloured.copyTo(colour_(win));
+  }
+
+  // The window's readings on a grid of `stride` px (at most about
+  // max_points of them), cell by cell: none, a reading, or a fruit-coloured one.
+  struct Samples {
+    int stride = 1, cols = 0, rows = 0;
+    cv::Point origin;
+    std::vector<Eigen::Vector3d> p;
+    std::vector<uchar> state;
+    std::vector<int> coloured;  // cells holding a fruit-coloured reading
+    cv::Point pixel(int cell) const { return origin + stride * cv::Point(cell % cols, cell / cols); }
+    // The cells whose pixels lie in `box` (image pixels).
+    cv::Rect cells_within(const cv::Rect& box, const cv::Rect& win) const {
+      const cv::Rect b = box & win;
+      if (b.area() <= 0) return {};
+      const int x0 = (b.x - origin.x + stride - 1) / stride, y0 = (b.y - origin.y + stride - 1) / stride;
+      const int x1 = std::min(cols, (b.x + b.width - 1 - origin.x) / stride + 1);
+      const int y1 = std::min(rows, (b.y + b.height - 1 - origin.y) / stride + 1);
+      return {x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)};
+    }
+  };
+
+  Samples samples() const {
+    Samples sm;
+    const int n = cv::countNonZero(valid_(win_));
+    sm.stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(n) / std::max(1, rc_.max_points)))));
+    sm.origin = win_.tl();
+    sm.cols = (win_.width + sm.stride - 1) / sm.stride, sm.rows = (win_.height + sm.stride - 1) / sm.stride;
+    sm.p.resize(size_t(sm.cols) * size_t(sm.rows));
+    sm.state.assign(sm.p.size(), kNone);
+    for (int gr = 0; gr < sm.rows; ++gr)
+      for (int gc = 0; gc < sm.cols; ++gc) {
+        const int r = win_.y + gr * sm.stride, c = win_.x + gc * sm.stride;
+        if (!valid_.at<uchar>(r, c)) continue;
+        const size_t j = size_t(gr * sm.cols + gc);
+        sm.p[j] = backproject(K_, c, r, depth_.at<float>(r, c));
+        sm.state[j] = colour_.at<uchar>(r, c) ? kColoured : kReading;
+        if (sm.state[j] == kColoured) sm.coloured.push_back(static_cast<int>(j));
+      }
+    return sm;
+  }
+
+  // The image box of the cone from the camera around a sphere grown by the
+  // largest tolerance: every reading on the sphere or behind it lies in it.
+  // Sixteen rays on the cone, a twentieth wider (the polygon lies inside
+  // the cone's elliptic image), and a pixel of margin.
+  cv::Rect cone_box(const Sphere& s) const {
+    const double z_far = s.c.norm() + s.r;
+    const double reach = s.r + rc_.inlier_m + rc_.inlier_per_m2 * z_far * z_far;
+    const double dist = s.c.norm();
+    if (reach >= 0.95 * dist) return win_;  // the camera is nearly inside it
+    const double alpha = 1.05 * std::asin(reach / dist);
+    const Eigen::Vector3d axis = s.c / dist;
+    const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+    double u0 = 1e18, v0 = 1e18, u1 = -1e18, v1 = -1e18;
+    for (int k = 0; k < 16; ++k) {
+      const double phi = 2 * CV_PI * k / 16;
+      const Eigen::Vector3d d = std::cos(alpha) * axis + std::sin(alpha) * (std::cos(phi) * e1 + std::sin(phi) * e2);
+      if (d.z() <= 1e-6) return win_;
+      const Eigen::Vector2d q = project_px(K_, d);
+      u0 = std::min(u0, q.x()), v0 = std::min(v0, q.y()), u1 = std::max(u1, q.x()), v1 = std::max(v1, q.y());
+    }
+    const cv::Rect all = win_;
+    auto clampi = [&](double x, int lo, int hi) { return static_cast<int>(std::clamp(x, double(lo), double(hi))); };
+    const int x0 = clampi(std::floor(u0) - 1, all.x, all.x + all.width), x1 = clampi(std::ceil(u1) + 2, all.x, all.x + all.width);
+    const int y0 = clampi(std::floor(v0) - 1, all.y, all.y + all.height), y1 = clampi(std::ceil(v1) + 2, all.y, all.y + all.height);
+    return {x0, y0, x1 - x0, y1 - y0};
   }
 
   // RANSAC hypotheses that pass the plausibility checks, best first (the
@@ -75,34 +146,37 @@ class SphereSearch {
   // behind the surface along the normal. Four-point spheres through a
   // noisy cap of a few centimetres are too unstable to find a fruit.
   std::vector<Sphere> ransac() const {
-    std::vector<Eigen::Vector3d> pts, seen;  // fruit-coloured readings; every reading
-    std::vector<cv::Point> pix;              // the pixels of pts
-    const int n = cv::countNonZero(valid_(win_));
-    const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(n) / std::max(1, rc_.max_points)))));
-    for (int r = win_.y; r < win_.y + win_.height; r += stride)
-      for (int c = win_.x; c < win_.x + win_.width; c += stride) {
-        if (!valid_.at<uchar>(r, c)) continue;
-        seen.push_back(backproject(K_, c, r, depth_.at<float>(r, c)));
-        if (colour_.at<uchar>(r, c)) pts.push_back(seen.back()), pix.emplace_back(c, r);
-      }
-    if (static_cast<int>(pts.size()) < kMinPoints) return {};
+    const Samples sm = samples();
+    if (static_cast<int>(sm.coloured.size()) < kMinPoints) return {};
     std::mt19937 rng(kSeed);
-    std::uniform_int_distribution<size_t> pick(0, pts.size() - 1);
+    std::uniform_int_distribution<size_t> pick(0, sm.coloured.size() - 1);
     std::vector<std::pair<int, Sphere>> scored;
     for (int it = 0; it < rc_.iterations; ++it) {
-      const size_t i = pick(rng);
-      const std::optional<Eigen::Vector3d> normal = normal_at(pix[i], pts[i]);
+      const int i = sm.coloured[pick(rng)];
+      const Eigen::Vector3d& p_i = sm.p[size_t(i)];
+      const std::optional<Eigen::Vector3d> normal = normal_at(sm.pixel(i), p_i);
       if (!normal) continue;
       for (int k = 0; k < kRadii; ++k) {
         const double radius = s_.r_lo + (s_.r_hi - s_.r_lo) * k / (kRadii - 1);
-        const Sphere s{pts[i] - radius * *normal, radius};
+        const Sphere s{p_i - radius * *normal, radius};
         if (!plausible(s)) continue;
+        // Only the samples whose rays pass near the sphere can be on it or
+        // behind it: those within the image of its cone.
+        const cv::Rect cells = sm.cells_within(cone_box(s), win_);
         int count = 0;
-        for (const auto& p : pts) count += on_sphere(s, p) ? 1 : 0;
+        for (int r = cells.y; r < cells.y + cells.height; ++r)
+          for (int c = cells.x; c < cells.x + cells.width; ++c) {
+            const size_t j = size_t(r * sm.cols + c);
+            if (sm.state[j] == kColoured && on_sphere(s, sm.p[j])) ++count;
+          }
         if (count < kMinPoints) continue;
         // A sphere there would hide what lies behind it: readings behind
         // its surface refute it (a cap through leaves in front of a fruit).
-        for (const auto& p : seen) count -= behind(s, p) ? 1 : 0;
+        for (int r = cells.y; r < cells.y + cells.height; ++r)
+          for (int c = cells.x; c < cells.x + cells.width; ++c) {
+            const size_t j = size_t(r * sm.cols + c);
+            if (sm.state[j] != kNone && behind(s, sm.p[j])) --count;
+          }
         if (count >= kMinPoints) scored.emplace_back(count, s);
       }
     }
@@ -124,8 +198,9 @@ class SphereSearch {
     const Eigen::Vector2d c_px = project_px(K_, s.c);
     const double r_px = s.r * K_.fx / s.c.z();
     int any = 0;
-    for (int r = win_.y; r < win_.y + win_.height; ++r)
-      for (int c = win_.x; c < win_.x + win_.width; ++c) {
+    const cv::Rect box = cone_box(s);  // no reading on the sphere lies outside
+    for (int r = box.y; r < box.y + box.height; ++r)
+      for (int c = box.x; c < box.x + box.width; ++c) {
         if (!valid_.at<uchar>(r, c) || std::hypot(c - c_px.x(), r - c_px.y()) > r_px) continue;
         if (!on_sphere(s, backproject(K_, c, r, depth_.at<float>(r, c)))) continue;
         ++any;
@@ -139,8 +214,9 @@ class SphereSearch {
   // behind its surface (see `behind`).
   double behind_share(const Sphere& s) const {
     int inside = 0, hidden = 0;
-    for (int r = win_.y; r < win_.y + win_.height; ++r)
-      for (int c = win_.x; c < win_.x + win_.width; ++c) {
+    const cv::Rect box = cone_box(s);  // no ray through the core passes outside
+    for (int r = box.y; r < box.y + box.height; ++r)
+      for (int c = box.x; c < box.x + box.width; ++c) {
         if (!valid_.at<uchar>(r, c)) continue;
         const Eigen::Vector3d p = backproject(K_, c, r, depth_.at<float>(r, c));
         if (!in_core(s, p)) continue;
