@@ -37,10 +37,7 @@ Search search_for(const FruitSegmentationConfig& cfg, std::optional<FruitType> t
   Search s;
   s.types = type ? std::vector<FruitType>{*type}
                  : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
-  double d_lo = 1e9, d_hi = 0;
-  for (FruitType t : s.types)
-    for (const FruitProfile* p : {&profile_for(cfg, t), &green_profile_for(cfg, t)})
-      d_lo = std::min(d_lo, p->min_diameter_m), d_hi = std::max(d_hi, p->max_diameter_m);
+  const auto [d_lo, d_hi] = plausible_diameters(cfg, type);
   s.r_lo = 0.45 * d_lo, s.r_hi = 0.55 * d_hi;
   return s;
 }
@@ -132,7 +129,7 @@ class SphereSearch {
       const Eigen::Vector2d q = project_px(K_, d);
       u0 = std::min(u0, q.x()), v0 = std::min(v0, q.y()), u1 = std::max(u1, q.x()), v1 = std::max(v1, q.y());
     }
-    const cv::Rect all = win_;
+    const cv::Rect& all = win_;
     auto clampi = [&](double x, int lo, int hi) { return static_cast<int>(std::clamp(x, double(lo), double(hi))); };
     const int x0 = clampi(std::floor(u0) - 1, all.x, all.x + all.width), x1 = clampi(std::ceil(u1) + 2, all.x, all.x + all.width);
     const int y0 = clampi(std::floor(v0) - 1, all.y, all.y + all.height), y1 = clampi(std::ceil(v1) + 2, all.y, all.y + all.height);
@@ -218,10 +215,9 @@ class SphereSearch {
     for (int r = box.y; r < box.y + box.height; ++r)
       for (int c = box.x; c < box.x + box.width; ++c) {
         if (!valid_.at<uchar>(r, c)) continue;
-        const Eigen::Vector3d p = backproject(K_, c, r, depth_.at<float>(r, c));
-        if (!in_core(s, p)) continue;
-        ++inside;
-        hidden += behind(s, p) ? 1 : 0;
+        const RayTest t = ray_test(s, backproject(K_, c, r, depth_.at<float>(r, c)));
+        inside += t.core ? 1 : 0;
+        hidden += t.behind ? 1 : 0;
       }
     return inside > 0 ? double(hidden) / inside : 1.0;
   }
@@ -242,23 +238,26 @@ class SphereSearch {
     return std::abs((p - s.c).norm() - s.r) <= tolerance(p) && facing(s, p);
   }
 
-  // On a ray through the inner kCoreRadii of the sphere's silhouette (its
-  // rim blurs into the background in a real sensor)?
-  static bool in_core(const Sphere& s, const Eigen::Vector3d& p) {
+  // Whether a reading's ray passes through the inner kCoreRadii of the
+  // sphere's silhouette (its rim blurs into the background in a real
+  // sensor), and if so whether the reading lies farther than the sphere's
+  // front surface on that ray by twice the tolerance (the sensor's noise
+  // on both).
+  struct RayTest {
+    bool core = false, behind = false;
+  };
+  RayTest ray_test(const Sphere& s, const Eigen::Vector3d& p) const {
     const Eigen::Vector3d d = p.normalized();
     const double along = d.dot(s.c);
-    return (s.c - along * d).norm() <= kCoreRadii * s.r && along > 0;
+    RayTest t;
+    t.core = (s.c - along * d).norm() <= kCoreRadii * s.r && along > 0;
+    if (!t.core) return t;
+    const double front = along - std::sqrt(std::max(0.0, along * along - (s.c.squaredNorm() - s.r * s.r)));
+    t.behind = p.norm() > front + 2 * tolerance(p);
+    return t;
   }
 
-  // Farther than the sphere's front surface on its ray, by twice the
-  // tolerance (the sensor's noise on both).
-  bool behind(const Sphere& s, const Eigen::Vector3d& p) const {
-    if (!in_core(s, p)) return false;
-    const Eigen::Vector3d d = p.normalized();
-    const double along = d.dot(s.c);
-    const double front = along - std::sqrt(std::max(0.0, along * along - (s.c.squaredNorm() - s.r * s.r)));
-    return p.norm() > front + 2 * tolerance(p);
-  }
+  bool behind(const Sphere& s, const Eigen::Vector3d& p) const { return ray_test(s, p).behind; }
 
   // The surface normal at a reading, towards the camera, from the
   // readings a fifth of the smallest fruit radius to each side (all four
@@ -364,22 +363,13 @@ std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& dept
   for (const Sphere& s : finder.ransac())
     if ((found = judge(finder, s, depth_m, K, win, rc))) break;
   if (!found) return std::nullopt;
-  const cv::Mat& mask = found->mask;
-  const double area = cv::countNonZero(mask);
 
   FruitBlob b;
-  b.bbox = cv::boundingRect(mask);
-  b.type = type ? *type : type_by_colour(hsv(b.bbox), mask(b.bbox), cfg, search.types);
-  b.mask = mask;
-  b.area_px = area;
-  std::vector<float> zs;
-  for (int r = b.bbox.y; r < b.bbox.y + b.bbox.height; ++r)
-    for (int c = b.bbox.x; c < b.bbox.x + b.bbox.width; ++c)
-      if (mask.at<uchar>(r, c)) zs.push_back(depth_m.at<float>(r, c));
-  std::nth_element(zs.begin(), zs.begin() + static_cast<long>(zs.size() / 2), zs.end());
-  b.depth_median_m = zs[zs.size() / 2];
+  b.mask = found->mask;
+  measure_blob(b, win, depth_m, cfg);
+  b.type = type ? *type : type_by_colour(hsv(b.bbox), b.mask(b.bbox), cfg, search.types);
   b.band = window_of(profile_for(cfg, b.type));
-  b.score = area;
+  b.score = b.area_px;
   return b;
 }
 

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <iterator>
+#include <limits>
+#include <utility>
 #include <cmath>
 #include <vector>
 
@@ -404,19 +406,6 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
   return found;
 }
 
-// The median valid depth of a blob's pixels, its box and area.
-// Only `box` of the mask may hold pixels.
-void measure_blob(FruitBlob& blob, const cv::Rect& box, const cv::Mat& depth_m, const FruitSegmentationConfig& cfg) {
-  blob.area_px = cv::countNonZero(blob.mask(box));
-  blob.bbox = cv::boundingRect(blob.mask(box)) + box.tl();
-  std::vector<float> zs;
-  for (int r = blob.bbox.y; r < blob.bbox.y + blob.bbox.height; ++r)
-    for (int c = blob.bbox.x; c < blob.bbox.x + blob.bbox.width; ++c) {
-      const float z = depth_m.at<float>(r, c);
-      if (blob.mask.at<uchar>(r, c) && z > cfg.min_depth_m && z < cfg.max_depth_m) zs.push_back(z);
-    }
-  blob.depth_median_m = median_of(zs);
-}
 
 // Full resolution inside the candidate's box (plus a margin): the band's
 // pixels connected to the candidate.
@@ -613,6 +602,28 @@ std::optional<double> depth_near(const cv::Mat& depth_m, const Intrinsics& K, co
   return std::nullopt;
 }
 
+void measure_blob(FruitBlob& blob, const cv::Rect& box, const cv::Mat& depth_m, const FruitSegmentationConfig& cfg) {
+  blob.area_px = cv::countNonZero(blob.mask(box));
+  blob.bbox = cv::boundingRect(blob.mask(box)) + box.tl();
+  std::vector<float> zs;
+  for (int r = blob.bbox.y; r < blob.bbox.y + blob.bbox.height; ++r)
+    for (int c = blob.bbox.x; c < blob.bbox.x + blob.bbox.width; ++c) {
+      const float z = depth_m.at<float>(r, c);
+      if (blob.mask.at<uchar>(r, c) && z > cfg.min_depth_m && z < cfg.max_depth_m) zs.push_back(z);
+    }
+  blob.depth_median_m = median_of(zs);
+}
+
+std::pair<double, double> plausible_diameters(const FruitSegmentationConfig& cfg, std::optional<FruitType> type) {
+  double d_lo = std::numeric_limits<double>::infinity(), d_hi = 0;
+  for (FruitType t : {FruitType::Apple, FruitType::Lemon, FruitType::Orange}) {
+    if (type && *type != t) continue;
+    for (const FruitProfile* p : {&profile_for(cfg, t), &green_profile_for(cfg, t)})
+      d_lo = std::min(d_lo, p->min_diameter_m), d_hi = std::max(d_hi, p->max_diameter_m);
+  }
+  return {d_lo, d_hi};
+}
+
 std::vector<FruitBlob> segment_fruit_near(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
                                           const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
                                           const cv::Point2d& px, int max_candidates) {
@@ -621,9 +632,7 @@ std::vector<FruitBlob> segment_fruit_near(const cv::Mat& hsv, const cv::Mat& dep
   const std::optional<double> z = cfg.request_window_diameters > 0 && img.contains(p)
                                       ? depth_near(depth_m, K, p, cfg) : std::nullopt;
   if (!z) return segment_fruit_candidates(hsv, depth_m, K, cfg, type, max_candidates);
-  double d_max = 0;
-  for (FruitType t : {FruitType::Apple, FruitType::Lemon, FruitType::Orange})
-    if (!type || *type == t) d_max = std::max({d_max, profile_for(cfg, t).max_diameter_m, green_profile_for(cfg, t).max_diameter_m});
+  const double d_max = plausible_diameters(cfg, type).second;
   const int half = static_cast<int>(std::ceil(0.5 * cfg.request_window_diameters * d_max * K.fx / *z));
   const cv::Rect win = cv::Rect(p.x - half, p.y - half, 2 * half + 1, 2 * half + 1) & img;
   if (win.width < 8 || win.height < 8) return segment_fruit_candidates(hsv, depth_m, K, cfg, type, max_candidates);

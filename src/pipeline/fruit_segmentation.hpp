@@ -10,6 +10,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -67,6 +68,14 @@ cv::Mat band_mask(const cv::Mat& hsv, const HueBand& band);
 std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K,
                                                 const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
                                                 int max_candidates);
+
+// A blob's area, box (of its mask, which holds pixels inside `box` only)
+// and median depth over its pixels within the fruit depth range.
+void measure_blob(FruitBlob& blob, const cv::Rect& box, const cv::Mat& depth_m, const FruitSegmentationConfig& cfg);
+
+// The smallest and largest plausible diameters (m) over the ripe and green
+// profiles of `type`, or of every type when unset.
+std::pair<double, double> plausible_diameters(const FruitSegmentationConfig& cfg, std::optional<FruitType> type);
 
 // The depth around pixel `p`: the median reading within the fruit depth range
 // in a square that grows from about 2 cm at 1 m (0.02 fx px) until it holds
