@@ -16,6 +16,7 @@
 #include "core/process_tuning.hpp"
 #include "dataset/run_io.hpp"
 #include "pcl_lines/ransac_lines.hpp"
+#include "pipeline/branch_depth.hpp"
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_at_pixel.hpp"
@@ -84,12 +85,14 @@ void bm_stage(benchmark::State& st, const Frame* f, int stage) {
   const CompletionOutput cout = est.complete(cin);
   // The pipeline's branch mask: colour beside depth ridges (branch_depth.hpp).
   auto branch_mask = [&] {
-    return segment_branches_fused(f->bgr, f->depth_m, blob->mask, f->K, 2.0, cfg.colour_constancy, cfg.branch,
+    const cv::Mat z = depth_for_branches(f->depth_m, cfg.branch_depth);
+    return segment_branches_fused(f->bgr, f->depth_m, z, blob->mask, f->K, 2.0, cfg.colour_constancy, cfg.branch,
                                   cfg.branch_depth);
   };
   const cv::Mat branch = branch_mask();
+  const cv::Mat depth_lines = depth_for_branches(f->depth_m, cfg.branch_depth);
   const auto segs2d = detect_segments_2d(branch, cfg.hough2d);
-  const auto lines = detect_segments_3d(segs2d, branch, f->depth_m, f->K, cfg.hough3d);
+  const auto lines = detect_segments_3d(segs2d, branch, depth_lines, f->K, cfg.hough3d);
   const PipelineResult full = run_pipeline(*f, cfg, est);
   for (auto _ : st) {
     switch (stage) {
@@ -99,7 +102,7 @@ void bm_stage(benchmark::State& st, const Frame* f, int stage) {
       case 3: benchmark::DoNotOptimize(view_gradient(cin.visible_mask, cout.full_mask, cfg.view_gradient)); break;
       case 4: benchmark::DoNotOptimize(branch_mask()); break;
       case 5: benchmark::DoNotOptimize(detect_segments_2d(branch, cfg.hough2d)); break;
-      case 6: benchmark::DoNotOptimize(detect_segments_3d(segs2d, branch, f->depth_m, f->K, cfg.hough3d)); break;
+      case 6: benchmark::DoNotOptimize(detect_segments_3d(segs2d, branch, depth_lines, f->K, cfg.hough3d)); break;
       case 7: {
         auto l = lines;
         if (full.fruit) {
@@ -109,7 +112,7 @@ void bm_stage(benchmark::State& st, const Frame* f, int stage) {
         }
         break;
       }
-      case 8: benchmark::DoNotOptimize(RansacLines(cfg.ransac).detect(segs2d, branch, f->depth_m, f->K)); break;
+      case 8: benchmark::DoNotOptimize(RansacLines(cfg.ransac).detect(segs2d, branch, depth_lines, f->K)); break;
       case 9: {  // the depth sphere at the image centre (target.centre_sphere)
         const cv::Point2d centre(0.5 * (f->bgr.cols - 1), 0.5 * (f->bgr.rows - 1));
         benchmark::DoNotOptimize(fruit_sphere_at(hsv, f->depth_m, f->K, cfg.fruit, std::nullopt, centre));

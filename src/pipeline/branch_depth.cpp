@@ -10,12 +10,18 @@
 
 namespace pushview {
 
+cv::Mat depth_for_branches(const cv::Mat& depth_m, const BranchDepthConfig& cfg) {
+  if (!cfg.median_filter) return depth_m;
+  cv::Mat out;  // a new image: the caller's depth stays as read
+  cv::medianBlur(depth_m, out, 5);
+  return out;
+}
+
 cv::Mat depth_ridges(const cv::Mat& depth_raw_m, const Intrinsics& K, double max_depth_m, const BranchDepthConfig& cfg) {
   cv::Mat out = cv::Mat::zeros(depth_raw_m.size(), CV_8UC1);
   // A 5x5 median first: single-pixel depth noise on a far surface would
   // otherwise pass the two-sided test by chance.
-  cv::Mat depth_m = depth_raw_m;
-  if (cfg.median_filter) cv::medianBlur(depth_raw_m, depth_m, 5);
+  const cv::Mat depth_m = depth_for_branches(depth_raw_m, cfg);
   const double f = 0.5 * (K.fx + K.fy);
   const float zmax = static_cast<float>(max_depth_m);
   const double offsets_m[2] = {cfg.offset_near_m, cfg.offset_far_m};

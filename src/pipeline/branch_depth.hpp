@@ -18,8 +18,14 @@
 
 namespace pushview {
 
+// The depth the branch geometry reads: the 5x5 median of depth_m when
+// cfg.median_filter (single-pixel speckle on a far surface would otherwise
+// pass the two-sided ridge test by chance), else depth_m itself. A new
+// image: depth_m is not changed.
+cv::Mat depth_for_branches(const cv::Mat& depth_m, const BranchDepthConfig& cfg);
+
 // depth_m: CV_32FC1, 0 = no reading. Returns CV_8UC1, 255 = ridge pixel
-// (before the leaf, fruit and shape filters).
+// (before the leaf, fruit and shape filters), on depth_for_branches(depth_m).
 cv::Mat depth_ridges(const cv::Mat& depth_m, const Intrinsics& K, double max_depth_m, const BranchDepthConfig& cfg);
 
 // Removes from `mask` its parts wider than max_width_m (metric, at each

@@ -76,13 +76,17 @@ cv::Mat segment_branches_bgr(const cv::Mat& bgr, const cv::Mat& depth_m, const c
   return segment_branches(branch_hsv(bgr, depth_m, max_depth_m, colour), depth_m, fruit_mask, max_depth_m, cfg);
 }
 
-cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& fruit_mask,
-                               const Intrinsics& K, double max_depth_m, const ColourConstancyConfig& colour,
-                               const BranchSegmentationConfig& cfg, const BranchDepthConfig& depth_cfg) {
+cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& depth_geometry_m,
+                               const cv::Mat& fruit_mask, const Intrinsics& K, double max_depth_m,
+                               const ColourConstancyConfig& colour, const BranchSegmentationConfig& cfg,
+                               const BranchDepthConfig& depth_cfg) {
   const cv::Mat hsv = branch_hsv(bgr, depth_m, max_depth_m, colour);
   cv::Mat out = segment_branches(hsv, depth_m, fruit_mask, max_depth_m, cfg);
   if (!depth_cfg.enabled) return out;
-  const cv::Mat from_depth = branch_pixels_from_depth(depth_m, hsv, fruit_mask, K, max_depth_m, cfg, depth_cfg);
+  BranchDepthConfig filtered = depth_cfg;
+  filtered.median_filter = false;  // depth_geometry_m is filtered already
+  const cv::Mat from_depth =
+      branch_pixels_from_depth(depth_geometry_m, hsv, fruit_mask, K, max_depth_m, cfg, filtered);
   if (depth_cfg.colour_max_width) {
     // The bark-coloured parts wider than a branch (a trunk or wall behind
     // the tree, the ground at dusk) are no branch a push moves; a closing
@@ -90,7 +94,7 @@ cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const
     cv::Mat closed;
     cv::morphologyEx(out, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));
     cv::Mat wide = closed.clone();
-    remove_wide_parts(closed, depth_m, K, depth_cfg.max_width_m);
+    remove_wide_parts(closed, depth_geometry_m, K, depth_cfg.max_width_m);
     wide.setTo(0, closed);  // what the filter removed
     out.setTo(0, wide);
   }
@@ -103,7 +107,7 @@ cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const
     for (int r = 0; r < out.rows; ++r) {
       uchar* o = out.ptr<uchar>(r);
       const float* d = dist_px.ptr<float>(r);
-      const float* z = depth_m.ptr<float>(r);
+      const float* z = depth_geometry_m.ptr<float>(r);
       for (int c = 0; c < out.cols; ++c)
         if (o[c] && d[c] * z[c] / f > depth_cfg.colour_support_m) o[c] = 0;
     }

@@ -42,9 +42,13 @@ cv::Mat branch_hsv(const cv::Mat& bgr, const cv::Mat& depth_m, double max_depth_
 // Colour evidence fused with depth geometry (branch_depth.hpp): the colour
 // rule's pixels (kept only near depth evidence when
 // depth_cfg.colour_support_m > 0) united with the depth-ridge branch pixels.
-// With depth_cfg.enabled false, exactly segment_branches_bgr.
-cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& fruit_mask,
-                               const Intrinsics& K, double max_depth_m, const ColourConstancyConfig& colour,
-                               const BranchSegmentationConfig& cfg, const BranchDepthConfig& depth_cfg);
+// With depth_cfg.enabled false, exactly segment_branches_bgr. The colour
+// rule reads depth_m; the geometry reads depth_geometry_m, which is
+// depth_for_branches(depth_m, depth_cfg) (the caller keeps it for the 3D
+// lines).
+cv::Mat segment_branches_fused(const cv::Mat& bgr, const cv::Mat& depth_m, const cv::Mat& depth_geometry_m,
+                               const cv::Mat& fruit_mask, const Intrinsics& K, double max_depth_m,
+                               const ColourConstancyConfig& colour, const BranchSegmentationConfig& cfg,
+                               const BranchDepthConfig& depth_cfg);
 
 }  // namespace pushview

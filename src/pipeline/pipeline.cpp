@@ -8,6 +8,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/branch_depth.hpp"
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_at_pixel.hpp"
@@ -71,21 +72,24 @@ cv::Mat occluder_mask(const cv::Mat& depth_roi, const cv::Mat& visible_roi, cons
 
 void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const cv::Mat& fruit_mask, double max_depth,
                   const PipelineConfig& cfg, StageClock& clock) {
+  // The branch geometry and the 3D lines read the depth through
+  // depth_for_branches (a 5x5 median against speckle); the frame stays as read.
+  const cv::Mat depth_m = cfg.branch_depth.enabled ? depth_for_branches(f.depth_m, cfg.branch_depth) : f.depth_m;
   // Colour (Sec. V-B, after colour constancy) beside depth geometry
   // (branch_depth.hpp); branch_depth.enabled = false: colour only.
   const cv::Mat branch =
       cfg.colour_constancy.enabled || cfg.branch_depth.enabled
-          ? segment_branches_fused(f.bgr, f.depth_m, fruit_mask, f.K, max_depth, cfg.colour_constancy, cfg.branch,
-                                   cfg.branch_depth)
+          ? segment_branches_fused(f.bgr, f.depth_m, depth_m, fruit_mask, f.K, max_depth, cfg.colour_constancy,
+                                   cfg.branch, cfg.branch_depth)
           : segment_branches(hsv, f.depth_m, fruit_mask, max_depth, cfg.branch);
   clock.lap("branch_segmentation");
   const std::vector<BranchSegment2D> segs2d = detect_segments_2d(branch, cfg.hough2d);
   for (const auto& s : segs2d) r.lines_2d.push_back(s.seg);
   clock.lap("hough2d");
-  r.lines = cfg.line_estimator ? cfg.line_estimator->detect(segs2d, branch, f.depth_m, f.K)
-                               : detect_segments_3d(segs2d, branch, f.depth_m, f.K, cfg.hough3d);
+  r.lines = cfg.line_estimator ? cfg.line_estimator->detect(segs2d, branch, depth_m, f.K)
+                               : detect_segments_3d(segs2d, branch, depth_m, f.K, cfg.hough3d);
   // Lines found on a surface, not standing in front of it, are no branch.
-  r.lines = keep_lines_standing_out(r.lines, f.depth_m, f.K, cfg.line_support);
+  r.lines = keep_lines_standing_out(r.lines, depth_m, f.K, cfg.line_support);
   clock.lap(cfg.line_estimator && cfg.line_estimator->name() != "hough3d" ? "lines_3d" : "hough3d");
 }
 

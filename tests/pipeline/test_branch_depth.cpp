@@ -3,7 +3,8 @@
 // (holes, margins), the shape filter (fruit and wide parts out, a branch
 // touching them kept), and a dim dusk frame whose background is bark-coloured:
 // its occluding branch is recalled (coverage rule of docs/format.md) with the
-// depth evidence, and every line lies on it.
+// depth evidence, and every line lies on it. The branch stages filter a
+// copy of the depth: the frame stays as read.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -124,4 +125,26 @@ TEST_CASE("a dim dusk frame with a bark-coloured background recalls its occludin
   const PipelineResult colour_only = run_pipeline(r.frame, cfg, completion);
   INFO("lines colour only: " << colour_only.lines.size());
   CHECK(share_on_branch(colour_only.lines, occluder) < 0.5);
+}
+
+TEST_CASE("the pipeline leaves the frame's depth as read, so a second run gives the same lines", "[branch_depth][pipeline]") {
+  RayScene s;
+  s.K = centred_camera(320, 240, 300);
+  s.background_z = 2.0;
+  s.ellipsoids.push_back({{0.0, 0.0, 0.8}, {0.038, 0.038, 0.038}, cv::Vec3b{40, 30, 185}});
+  s.cylinders.push_back({{-0.3, -0.02, 0.7}, {0.3, 0.03, 0.72}, 0.010, cv::Vec3b{62, 78, 96}});
+  Rendered rd = render(s);
+  std::mt19937 rng(7);
+  add_depth_noise(rd.frame.depth_m, rng, 0.004);
+  const cv::Mat before = rd.frame.depth_m.clone();
+  PipelineConfig cfg;
+  const EllipseCompletion ellipse(cfg.ellipse);
+  const PipelineResult first = run_pipeline(rd.frame, cfg, ellipse);
+  CHECK(cv::countNonZero(rd.frame.depth_m != before) == 0);
+  const PipelineResult second = run_pipeline(rd.frame, cfg, ellipse);
+  REQUIRE(first.lines.size() == second.lines.size());
+  for (size_t i = 0; i < first.lines.size(); ++i) {
+    CHECK((first.lines[i].p0_m - second.lines[i].p0_m).norm() == 0);
+    CHECK((first.lines[i].p1_m - second.lines[i].p1_m).norm() == 0);
+  }
 }
