@@ -474,6 +474,12 @@ struct TargetChoiceConfig {
   double occluded_weight = 2.0;         // score factor of a candidate the completion finds occluded
   double centrality_sigma_diagonal = 0.2;  // centrality of the completed centre, share of the diagonal
   double border_weight = 0.25;          // score factor of a candidate whose completion reaches the image border
+  // Score factor of an occluded candidate whose hidden part a branch line
+  // crosses in front of it over branch_min_cross_diameters of its completed
+  // size (the method is for fruit a branch hides); 1: the lines do not take
+  // part in the choice.
+  double branch_weight = 2.0;
+  double branch_min_cross_diameters = 0.3;
   // The camera is aimed at the fruit of interest: without a requested
   // target, the central window of this share of the image's width and
   // height is searched again with its own histograms (a frame-wide

@@ -1,7 +1,10 @@
 // Algorithm 2, the pushing-line decision (see line_decision.hpp).
 #include "pipeline/line_decision.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include <opencv2/core.hpp>
 
 #include "pipeline/view_frustum.hpp"
 
@@ -12,6 +15,31 @@ double perpendicularity_gap(const Segment3D& s, const Eigen::Vector2d& o_f, cons
   if (l.norm() < 1e-9 || o_f.norm() < 1e-9) return M_PI / 2;
   const double c = std::min(1.0, std::abs(l.normalized().dot(o_f.normalized())));
   return std::abs(std::acos(c) - M_PI / 2);
+}
+
+int hidden_pixels_crossed(const std::vector<Segment3D>& lines, const FruitEstimate& fruit, const Intrinsics& K) {
+  if (fruit.mask_full.empty() || fruit.mask_visible.size() != fruit.mask_full.size()) return 0;
+  const cv::Rect image(0, 0, fruit.mask_full.cols, fruit.mask_full.rows);
+  const double z_c = fruit.center_m.z();
+  int best = 0;
+  for (const Segment3D& s : lines) {
+    if (s.p0_m.z() <= 0 || s.p1_m.z() <= 0) continue;
+    const double len_px = (project_px(K, s.p1_m) - project_px(K, s.p0_m)).norm();
+    const int n = std::max(2, static_cast<int>(std::ceil(len_px)) + 1);  // one sample per pixel
+    int hidden = 0, visible = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d p = s.p0_m + (s.p1_m - s.p0_m) * (double(i) / (n - 1));
+      const Eigen::Vector2d q = project_px(K, p);
+      const cv::Point px(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+      if (!image.contains(px) || !fruit.mask_full.at<uchar>(px)) continue;
+      if (fruit.mask_visible.at<uchar>(px))
+        ++visible;
+      else if (p.z() < z_c)
+        ++hidden;
+    }
+    if (hidden > visible) best = std::max(best, hidden);
+  }
+  return best;
 }
 
 int decide_push_line(std::vector<Segment3D>& lines, const ViewFrustum& V, const Eigen::Vector2d& o_f,

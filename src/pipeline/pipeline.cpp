@@ -184,42 +184,67 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
   return fruit;
 }
 
-// Target rule (docs/method.md, "Target choice"): the camera is pointed at
-// the fruit of interest and the method is for occluded fruit, so the score
-// of a candidate is its completed area, weighted by the centrality of its
-// completed centre, by occluded_weight when the geometric completion finds
-// it occluded (r_o), and by border_weight when its completion reaches the
-// image border (a fruit cut by the frame is not the one aimed at).
-// target.occluded_first restores the strict rule: occluded candidates first.
-const FruitBlob* choose_target(const std::vector<FruitBlob>& candidates, const Frame& f, const PipelineConfig& cfg) {
-  if (candidates.size() <= 1) return candidates.empty() ? nullptr : &candidates.front();
+// Target rule (docs/method.md, "Target choice"), steps 3 and 4: the camera
+// is pointed at the fruit of interest and the method is for occluded fruit,
+// so the score of a candidate is its completed area, weighted by the
+// centrality of its completed centre, by occluded_weight when the geometric
+// completion finds it occluded (r_o), and by border_weight when its
+// completion reaches the image border (a fruit cut by the frame is not the
+// one aimed at). target.occluded_first restores the strict rule: occluded
+// candidates first.
+struct RankedCandidate {
+  const FruitBlob* blob = nullptr;
+  FruitEstimate quick;  // the geometric (ellipse) analysis
+  double score = 0;
+};
+
+std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candidates, const Frame& f,
+                                             const PipelineConfig& cfg) {
   const TargetChoiceConfig& tc = cfg.target;
   const EllipseCompletion quick(cfg.ellipse);
   const Eigen::Vector2d centre(0.5 * (f.bgr.cols - 1), 0.5 * (f.bgr.rows - 1));
   const double sigma = tc.centrality_sigma_diagonal * 2.0 * centre.norm();
-  const FruitBlob* best = nullptr;
-  bool best_occluded = false;
-  double best_score = -1;
+  std::vector<RankedCandidate> out;
   for (const auto& c : candidates) {
-    const FruitEstimate e = analyse_fruit(c, f, cfg, quick);
+    RankedCandidate rc{&c, analyse_fruit(c, f, cfg, quick), 0};
+    const FruitEstimate& e = rc.quick;
     const double full = cv::countNonZero(e.mask_full);
-    double score = 0;
     if (tc.occluded_first) {
-      score = c.score * full / std::max(1.0, c.area_px);
+      rc.score = c.score * full / std::max(1.0, c.area_px);
     } else {
       const double r = (e.center_px - centre).norm();
-      score = full * std::exp(-0.5 * r * r / (sigma * sigma));
-      if (e.occluded) score *= tc.occluded_weight;
+      rc.score = full * std::exp(-0.5 * r * r / (sigma * sigma));
+      if (e.occluded) rc.score *= tc.occluded_weight;
       const cv::Rect bb = cv::boundingRect(e.mask_full);
       const bool at_border = bb.x <= 0 || bb.y <= 0 || bb.x + bb.width >= f.bgr.cols || bb.y + bb.height >= f.bgr.rows;
-      if (at_border) score *= tc.border_weight;
+      if (at_border) rc.score *= tc.border_weight;
     }
-    const bool better = tc.occluded_first
-                            ? (e.occluded && !best_occluded) || (e.occluded == best_occluded && score > best_score)
-                            : score > best_score;
-    if (!best || better) best = &c, best_occluded = e.occluded, best_score = score;
+    out.push_back(std::move(rc));
+  }
+  return out;
+}
+
+const RankedCandidate* best_ranked(const std::vector<RankedCandidate>& ranked, bool occluded_first) {
+  const RankedCandidate* best = nullptr;
+  for (const auto& c : ranked) {
+    const bool better = !best || (occluded_first ? (c.quick.occluded && !best->quick.occluded) ||
+                                                       (c.quick.occluded == best->quick.occluded && c.score > best->score)
+                                                 : c.score > best->score);
+    if (better) best = &c;
   }
   return best;
+}
+
+// Step 5: the method is for fruit a branch hides, so an occluded candidate
+// whose hidden part one of the frame's lines crosses in front of it
+// (hidden_pixels_crossed) over branch_min_cross_diameters of its completed
+// size has its score weighted by branch_weight.
+void weight_by_branches(std::vector<RankedCandidate>& ranked, const std::vector<Segment3D>& lines,
+                        const Intrinsics& K, const TargetChoiceConfig& tc) {
+  for (auto& c : ranked)
+    if (c.quick.occluded &&
+        hidden_pixels_crossed(lines, c.quick, K) >= tc.branch_min_cross_diameters * c.quick.size_px.maxCoeff())
+      c.score *= tc.branch_weight;
 }
 
 // Requested target: the candidate whose visible mask contains the pixel,
@@ -274,6 +299,12 @@ void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, c
     if (static_cast<int>(candidates.size()) < kMaxRequestCandidates) candidates.push_back(std::move(*b));
 }
 
+// No fruit is a branch: the target's pixels and every fruit-shaped candidate's.
+cv::Mat branch_exclusion(const FruitBlob& target, const std::vector<FruitBlob>& candidates, const Frame& f,
+                         const PipelineConfig& cfg) {
+  return fruit_pixels_for_branches(target, candidates, f.K, cfg.fruit, cfg.branch.fruit_min_inscribed_diameters);
+}
+
 }  // namespace
 
 PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const CompletionEstimator& completion) {
@@ -299,8 +330,31 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   if (!cfg.target_px && cfg.target.centre_sphere) add_centre_sphere(candidates, hsv, f, cfg, type);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
-  const FruitBlob* blob =
-      cfg.target_px ? requested_target(candidates, *cfg.target_px, f, cfg) : choose_target(candidates, f, cfg);
+  const FruitBlob* blob = nullptr;
+  std::optional<FruitEstimate> analysed;  // the full analysis of blob, when done in the choice
+  bool lines_found = false;               // the frame's lines are in r.lines already
+  if (cfg.target_px) {
+    blob = requested_target(candidates, *cfg.target_px, f, cfg);
+  } else if (candidates.size() == 1) {
+    blob = &candidates.front();
+  } else if (!candidates.empty()) {
+    std::vector<RankedCandidate> ranked = rank_candidates(candidates, f, cfg);
+    const RankedCandidate* best = best_ranked(ranked, cfg.target.occluded_first);
+    blob = best->blob;
+    if (cfg.target.branch_weight != 1.0 && !cfg.target.occluded_first) {
+      // The lines, found exactly as for the best-ranked fruit, may move the
+      // choice to a fruit a branch hides (step 5).
+      analysed = analyse_fruit(*blob, f, cfg, completion);
+      if (analysed->occluded || cfg.always_detect_lines) {
+        detect_lines(r, hsv, f, branch_exclusion(*blob, candidates, f, cfg),
+                     analysed->center_m.z() + cfg.branch.max_depth_behind_fruit_m, cfg, clock);
+        lines_found = true;
+        weight_by_branches(ranked, r.lines, f.K, cfg.target);
+        best = best_ranked(ranked, false);
+        if (best->blob != blob) blob = best->blob, analysed.reset();
+      }
+    }
+  }
   if (cfg.target_px && !blob && cfg.fruit.request_window_diameters > 0) {
     candidates = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type,
                                     cv::Point2d(cfg.target_px->x(), cfg.target_px->y()), max_candidates);
@@ -321,7 +375,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     clock.finish();
     return r;
   }
-  const FruitEstimate fruit = analyse_fruit(*blob, f, cfg, completion);
+  const FruitEstimate fruit = analysed ? *analysed : analyse_fruit(*blob, f, cfg, completion);
   clock.lap("completion_view_gradient");
   r.fruit = fruit;
   const double z_c = fruit.center_m.z();
@@ -329,10 +383,19 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
 
   // Sec. V-B, Algorithm 1: branch lines (also for an unoccluded fruit, so
   // that every frame reports the branches it sees).
-  const double max_depth = z_c + cfg.branch.max_depth_behind_fruit_m;
-  const cv::Mat fruit_pixels =  // no fruit is a branch
-      fruit_pixels_for_branches(*blob, candidates, f.K, cfg.fruit, cfg.branch.fruit_min_inscribed_diameters);
-  if (fruit.occluded || cfg.always_detect_lines) detect_lines(r, hsv, f, fruit_pixels, max_depth, cfg, clock);
+  if (lines_found) {
+    // Found to the bound of the best-ranked fruit: keep the lines the
+    // target's bound lets through (their nearer end within it; all of them
+    // when the target is that fruit).
+    const double z_max = z_c + cfg.branch.max_depth_behind_fruit_m;
+    std::vector<Segment3D> kept;
+    for (const Segment3D& s : r.lines)
+      if (std::min(s.p0_m.z(), s.p1_m.z()) < z_max) kept.push_back(s);
+    r.lines = std::move(kept);
+  } else if (fruit.occluded || cfg.always_detect_lines) {
+    detect_lines(r, hsv, f, branch_exclusion(*blob, candidates, f, cfg), z_c + cfg.branch.max_depth_behind_fruit_m,
+                 cfg, clock);
+  }
 
   // Sec. VI, Algorithm 2 and the push action.
   const Eigen::Vector2d o_f = fruit.view_gradient;

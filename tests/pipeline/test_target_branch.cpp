@@ -1,0 +1,86 @@
+// Target choice, step 5 (docs/method.md, "Target choice"): the method is for
+// fruit a branch hides, so a candidate whose hidden part a branch line
+// crosses in front of it is preferred (target.branch_weight; 1 gives the
+// rule without it).
+#include <catch2/catch.hpp>
+
+#include "pipeline/ellipse_completion.hpp"
+#include "pipeline/line_decision.hpp"
+#include "pipeline/pipeline.hpp"
+#include "support/raycast.hpp"
+
+using namespace pushview;
+using namespace pushview::test;
+
+namespace {
+
+// A fruit of radius 30 px at (100, 100) on a 200x200 camera (f = 200 px,
+// centre depth 1 m): the completed disc, its left half visible.
+FruitEstimate half_hidden_fruit(const Intrinsics& K) {
+  FruitEstimate e;
+  e.mask_full = cv::Mat::zeros(K.height, K.width, CV_8UC1);
+  cv::circle(e.mask_full, cv::Point(100, 100), 30, 255, cv::FILLED);
+  e.mask_visible = e.mask_full.clone();
+  e.mask_visible(cv::Rect(100, 0, 100, K.height)).setTo(0);
+  e.center_px = {100, 100};
+  e.center_m = backproject(K, 100, 100, 1.0);
+  e.size_px = {61, 61};
+  e.occluded = true;
+  return e;
+}
+
+// A vertical 3D segment whose projection is the image column u, at depth z.
+Segment3D column(const Intrinsics& K, double u, double z) {
+  return {backproject(K, u, 20, z), backproject(K, u, 180, z)};
+}
+
+}  // namespace
+
+TEST_CASE("a line crossing a fruit's hidden half in front of it counts its chord; behind it or over the visible half, nothing",
+          "[target][branch]") {
+  const Intrinsics K = centred_camera(200, 200, 200);
+  const FruitEstimate e = half_hidden_fruit(K);
+  // The column u = 115 crosses the disc in a chord of 2 sqrt(30^2 - 15^2) = 52 px.
+  const int in_front = hidden_pixels_crossed({column(K, 115, 0.9)}, e, K);
+  CHECK(in_front >= 48);
+  CHECK(in_front <= 56);
+  CHECK(hidden_pixels_crossed({column(K, 115, 1.1)}, e, K) == 0);  // behind the centre
+  CHECK(hidden_pixels_crossed({column(K, 85, 0.9)}, e, K) == 0);   // over the visible half
+  CHECK(hidden_pixels_crossed({column(K, 150, 0.9)}, e, K) == 0);  // beside the fruit
+  // The longest crossing over several lines.
+  CHECK(hidden_pixels_crossed({column(K, 150, 0.9), column(K, 115, 0.9), column(K, 125, 0.9)}, e, K) == in_front);
+}
+
+TEST_CASE("of two occluded apples the one a branch hides is the target, the more central one without the branch rule",
+          "[target][branch]") {
+  RayScene s;
+  s.K = centred_camera(640, 480, 600);
+  s.background_z = 2.5;
+  const cv::Vec3b red{40, 30, 185};
+  const cv::Vec3b leaf{40, 120, 50};
+  const cv::Vec3b bark{62, 78, 96};
+  // Apple 0 at the image centre, a leaf of its size over its lower part;
+  // apple 1 off-centre, a branch in front across its right part.
+  s.ellipsoids.push_back({{0.0, 0.0, 1.0}, {0.038, 0.038, 0.038}, red});
+  s.ellipsoids.push_back({{0.0, 0.03, 0.93}, {0.035, 0.02, 0.004}, leaf});
+  s.ellipsoids.push_back({{0.16, -0.01, 1.0}, {0.038, 0.038, 0.038}, red});
+  s.cylinders.push_back({{0.175, -0.35, 0.92}, {0.175, 0.30, 0.92}, 0.010, bark});
+  const Rendered rd = render(s);
+  PipelineConfig cfg;
+  const EllipseCompletion ellipse(cfg.ellipse);
+  auto target_id = [&](const PipelineConfig& c) {
+    const PipelineResult r = run_pipeline(rd.frame, c, ellipse);
+    if (!r.fruit) return -2;
+    int best = -1, best_n = 0;
+    for (int id : {0, 2}) {
+      const int n = cv::countNonZero(r.fruit->mask_visible & (rd.ids == id));
+      if (n > best_n) best = id, best_n = n;
+    }
+    return best;
+  };
+  CHECK(target_id(cfg) == 2);
+  const PipelineResult r = run_pipeline(rd.frame, cfg, ellipse);
+  CHECK(r.status == Status::Ok);
+  cfg.target.branch_weight = 1.0;  // the rule before step 5
+  CHECK(target_id(cfg) == 0);
+}
