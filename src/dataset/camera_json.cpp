@@ -66,11 +66,13 @@ Intrinsics camera_from_json(const nlohmann::json& j, const std::string& origin) 
                                    " px is implausible for a " + std::to_string(K.width) + "x" +
                                    std::to_string(K.height) + " image (expected " + fmt(kMinFocalPerSide * side) +
                                    ".." + fmt(kMaxFocalPerSide * side) + " px): check the units");
-  if (K.cx < -kPrincipalSlack * K.width || K.cx > (1 + kPrincipalSlack) * K.width ||
-      K.cy < -kPrincipalSlack * K.height || K.cy > (1 + kPrincipalSlack) * K.height)
+  auto beyond_view = [](double c, int size, double f) {
+    return std::max(std::abs(c), std::abs(size - 1 - c)) > kMaxRayTangent * f;
+  };
+  if (beyond_view(K.cx, K.width, K.fx) || beyond_view(K.cy, K.height, K.fy))
     throw InputError(origin, "camera principal point (" + fmt(K.cx) + ", " + fmt(K.cy) +
                                  ") lies far outside the " + std::to_string(K.width) + "x" +
-                                 std::to_string(K.height) + " image");
+                                 std::to_string(K.height) + " image (some pixel's ray beyond 80 degrees of the axis)");
   if (K.depth_scale_m <= 0) throw InputError(origin, "camera depth_scale_m must be positive");
   if (K.depth_scale_m < kMinDepthScaleM || K.depth_scale_m > kMaxDepthScaleM)
     throw InputError(origin, "camera depth_scale_m = " + fmt(K.depth_scale_m) + " is outside " +

@@ -129,6 +129,15 @@ TEST_CASE("camera: whole-pixel sizes within bounds, plausible focal lengths and 
   CHECK_THAT(camera_problem("fx", 1e5), Catch::Contains("implausible"));
   CHECK_THAT(camera_problem("fy", 1e-3), Catch::Contains("implausible"));
   CHECK_THAT(camera_problem("cx", 1e9), Catch::Contains("principal point"));
+  CHECK_THAT(camera_problem("cy", -5000), Catch::Contains("principal point"));
+  // A 240x240 crop at the edge of a 1920x1080 frame (fx 917) keeps that
+  // frame's principal point, 700 px outside the crop; a 16x16 crop of it
+  // has a focal length 57 times its side.
+  json crop = good_camera();
+  crop["width"] = crop["height"] = 240, crop["fx"] = crop["fy"] = 917.0, crop["cx"] = -700.5, crop["cy"] = 400.5;
+  CHECK_NOTHROW(pushview::camera_from_json(crop, "cam.json"));
+  crop["width"] = crop["height"] = 16, crop["cx"] = 959.5 - 1900, crop["cy"] = 539.5 - 1060;
+  CHECK_NOTHROW(pushview::camera_from_json(crop, "cam.json"));
   CHECK_THAT(camera_problem("depth_scale_m", 1e6), Catch::Contains("depth_scale_m"));
   json big = good_camera();
   big["width"] = 60000, big["height"] = 60000, big["fx"] = big["fy"] = 50000.0, big["cx"] = big["cy"] = 30000.0;
