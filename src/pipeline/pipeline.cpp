@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/branch_depth.hpp"
@@ -93,18 +94,40 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
   clock.lap(cfg.line_estimator && cfg.line_estimator->name() != "hough3d" ? "lines_3d" : "hough3d");
 }
 
-// Fruit centre depth (docs/method.md): the depth at the completed centroid
-// is often on the occluder, so take the visible median depth plus the
-// radius, along the ray, of a completed mask whose box is size_px.
-double centre_depth_m(const Eigen::Vector2d& size_px, const Intrinsics& K, double z_vis) {
-  return z_vis + 0.25 * (size_px.x() / K.fx + size_px.y() / K.fy) * z_vis;
+// The completed mask's extent as the camera sees it (docs/method.md, stage
+// 6): 2 tan of half the angle between the rays through the outer edges of
+// its box, across the box's middle row and down its middle column. On the
+// optical axis this is the box's size over fx and fy; off the axis a
+// sphere's image is stretched (by 1/cos of the ray's angle, 1.4 at the
+// corner of a 90-degree camera), and the angle is not.
+Eigen::Vector2d angular_extent(const cv::Rect& box, const Intrinsics& K) {
+  auto extent = [&](double u0, double v0, double u1, double v1) {
+    const Eigen::Vector3d a = pixel_ray(K, u0, v0), b = pixel_ray(K, u1, v1);
+    return 2 * std::tan(0.5 * std::atan2(a.cross(b).norm(), a.dot(b)));
+  };
+  const double u_mid = box.x + 0.5 * (box.width - 1), v_mid = box.y + 0.5 * (box.height - 1);
+  return {extent(box.x - 0.5, v_mid, box.x + box.width - 0.5, v_mid),
+          extent(u_mid, box.y - 0.5, u_mid, box.y + box.height - 0.5)};
 }
 
-// Width and height in metres of that completed mask at the centre depth.
-Eigen::Vector2d completed_size_m(const Eigen::Vector2d& size_px, const Intrinsics& K, double z_vis) {
-  const double z_c = centre_depth_m(size_px, K, z_vis);
-  return {size_px.x() * z_c / K.fx, size_px.y() * z_c / K.fy};
+// Fruit centre depth (docs/method.md): the depth at the completed centroid
+// is often on the occluder, so take the visible median depth plus the
+// radius, along the ray, of a completed mask whose box (in the image) is box.
+double centre_depth_m(const cv::Rect& box, const Intrinsics& K, double z_vis) {
+  const Eigen::Vector2d t = angular_extent(box, K);
+  return z_vis + 0.25 * (t.x() + t.y()) * z_vis;
 }
+
+// Width and height in metres of that completed mask at the centre's
+// distance along the ray through centre_px.
+Eigen::Vector2d completed_size_m(const cv::Rect& box, const Eigen::Vector2d& centre_px, const Intrinsics& K,
+                                 double z_vis) {
+  const double distance = centre_depth_m(box, K, z_vis) * pixel_ray(K, centre_px.x(), centre_px.y()).norm();
+  return angular_extent(box, K) * distance;
+}
+
+// The box of a mask of the ROI roi, in image pixels.
+cv::Rect image_box(const cv::Mat& roi_mask, const cv::Rect& roi) { return cv::boundingRect(roi_mask) + roi.tl(); }
 
 Eigen::Vector2d mask_size_px(const cv::Mat& mask) {
   const cv::Rect bb = cv::boundingRect(mask);
@@ -123,8 +146,8 @@ double range_excess(double d_m, const FruitProfile& p, double tolerance) {
 // "Completion size guard"): the estimator's completed ROI mask, or the
 // ellipse's when the estimator's diameter is implausible and the
 // ellipse's is nearer the plausible range.
-cv::Mat checked_completion(const CompletionInput& cin, const CompletionEstimator& completion, const FruitProfile& profile,
-                           const Intrinsics& K, const PipelineConfig& cfg) {
+cv::Mat checked_completion(const CompletionInput& cin, const cv::Rect& roi, const CompletionEstimator& completion,
+                           const FruitProfile& profile, const Intrinsics& K, const PipelineConfig& cfg) {
   auto complete = [&](const CompletionEstimator& e) {
     const CompletionOutput out = e.complete(cin);
     return out.full_mask.empty() ? cin.visible_mask.clone() : out.full_mask;
@@ -133,7 +156,9 @@ cv::Mat checked_completion(const CompletionInput& cin, const CompletionEstimator
   const CompletionGuardConfig& g = cfg.completion_guard;
   if (!g.enabled || completion.name() == "ellipse") return full;
   auto excess = [&](const cv::Mat& m) {
-    return range_excess(completed_size_m(mask_size_px(m), K, cin.fruit_depth_m).maxCoeff(), profile, g.size_tolerance);
+    const cv::Rect box = image_box(m, roi);
+    const Eigen::Vector2d centre(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
+    return range_excess(completed_size_m(box, centre, K, cin.fruit_depth_m).maxCoeff(), profile, g.size_tolerance);
   };
   const double own = excess(full);
   if (own <= 0) return full;
@@ -160,7 +185,7 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
                                     prior_px, cfg.occluder);
 
   // Sec. IV-B: the completed fruit M-hat', reinserted by r.
-  const cv::Mat full_roi = checked_completion(cin, completion, profile, f.K, cfg);
+  const cv::Mat full_roi = checked_completion(cin, roi, completion, profile, f.K, cfg);
 
   // Sec. V-A: occlusion ratio and view gradient.
   const ViewGradient g = view_gradient(cin.visible_mask, full_roi, cfg.view_gradient);
@@ -176,9 +201,9 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
   fruit.visible_depth_m = z_vis;
   fruit.center_px = g.completed_centroid_px + Eigen::Vector2d(roi.x, roi.y);
   fruit.size_px = mask_size_px(full_roi);
-  fruit.center_m =
-      backproject(f.K, fruit.center_px.x(), fruit.center_px.y(), centre_depth_m(fruit.size_px, f.K, z_vis));
-  fruit.size_m = completed_size_m(fruit.size_px, f.K, z_vis);
+  const cv::Rect box = image_box(full_roi, roi);
+  fruit.center_m = backproject(f.K, fruit.center_px.x(), fruit.center_px.y(), centre_depth_m(box, f.K, z_vis));
+  fruit.size_m = completed_size_m(box, fruit.center_px, f.K, z_vis);
   // Sec. VI-A: the view frustum.
   fruit.frustum = make_view_frustum(fruit.center_m, fruit.size_m, cfg.line_decision.frustum_margin);
   return fruit;
@@ -341,6 +366,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     std::vector<RankedCandidate> ranked = rank_candidates(candidates, f, cfg);
     const RankedCandidate* best = best_ranked(ranked, cfg.target.occluded_first);
     blob = best->blob;
+    const FruitBlob* first = blob;
     if (cfg.target.branch_weight != 1.0 && !cfg.target.occluded_first) {
       // The lines, found exactly as for the best-ranked fruit, may move the
       // choice to a fruit a branch hides (step 5).
@@ -351,7 +377,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
         lines_found = true;
         weight_by_branches(ranked, r.lines, f.K, cfg.target);
         best = best_ranked(ranked, false);
-        if (best->blob != blob) blob = best->blob, analysed.reset();
+        if (best->blob != first) blob = best->blob, analysed.reset();
       }
     }
   }

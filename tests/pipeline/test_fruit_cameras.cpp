@@ -80,8 +80,10 @@ RayScene apple_with_branch(const Intrinsics& K, double u, double v, double z, do
   s.background_z = 1.9;
   const Eigen::Vector3d c = backproject(K, u, v, z);
   s.ellipsoids.push_back({c, {radius, radius, radius}, kRedApple});
-  const double y = c.y() + 0.5 * radius;
-  s.cylinders.push_back({{c.x() - 0.3, y, z - 0.07}, {c.x() + 0.3, y, z - 0.07}, 0.01, kBark});
+  // 7 cm in front, on the ray through the apple's lower half (off the axis,
+  // a branch straight in front in z would project beside the apple).
+  const Eigen::Vector3d b = backproject(K, u, v + 0.5 * radius * K.fy / z, z - 0.07);
+  s.cylinders.push_back({{b.x() - 0.3, b.y(), b.z()}, {b.x() + 0.3, b.y(), b.z()}, 0.01, kBark});
   return s;
 }
 
@@ -103,6 +105,9 @@ TEST_CASE("any camera: Azure 1920x1080 with depth holes, D435, a 240x240 crop: f
       {"azure near", az, 900, 560, 0.55},      {"azure far", az, 1020, 500, 1.4},
       {"d435", d435(), 330, 250, 0.6},          {"d435 far", d435(), 300, 230, 1.2},
       {"azure crop", crop(az, 700, 400), 120, 118, 0.9},
+      // Towards the frame's corner, 34 degrees off the axis: the principal
+      // point 440 px outside the crop.
+      {"azure off-axis crop", crop(az, 400, 800), 120, 122, 0.8},
   };
   for (const auto& c : cases) {
     const double radius = 0.037;
