@@ -49,6 +49,11 @@ template <class F> void visit(RequestSphereConfig& c, F&& f) {
   f("min_colour_share", c.min_colour_share);
   f("max_rms_vs_plane", c.max_rms_vs_plane); f("max_behind_share", c.max_behind_share); f("max_points", c.max_points);
 }
+template <class F> void visit(SurfaceGrowConfig& c, F&& f) {
+  f("enabled", c.enabled); f("max_rms_radii", c.max_rms_radii);
+  f("tolerance_radii", c.tolerance_radii); f("noise_per_m2", c.noise_per_m2); f("noise_sigmas", c.noise_sigmas);
+  f("max_points", c.max_points); f("min_points", c.min_points); f("edge_radii", c.edge_radii);
+}
 template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("apple", c.apple); f("lemon", c.lemon); f("orange", c.orange);
   f("apple_green", c.apple_green); f("lemon_green", c.lemon_green); f("orange_green", c.orange_green);
@@ -66,6 +71,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("merge_depth_m", c.merge_depth_m); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
   f("request_window_diameters", c.request_window_diameters);
   f("split", c.split); f("shape", c.shape); f("request_sphere", c.request_sphere);
+  f("surface_grow", c.surface_grow);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {
   f("d_roi_px", c.d_roi_px); f("adaptive_scale", c.adaptive_scale);

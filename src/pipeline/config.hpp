@@ -46,6 +46,26 @@ struct RequestSphereConfig {
   int max_points = 2000;
 };
 
+// The chosen fruit's visible mask grown on its own surface in the depth
+// (fruit_surface_grow.hpp; docs/method.md, "The visible fruit grown on its
+// surface"): a sphere of the profile's typical radius (or the visible
+// part's half extent, if larger, within the plausible range) fitted to M's
+// readings away from its edge (edge_radii; at most max_points), accepted
+// when centred behind M and its rms residual is at most max_rms_radii of
+// the radius; then the readings within tolerance_radii of the radius (or
+// noise_sigmas of the sensor's noise, noise_per_m2 z^2, if more) of its
+// surface, on its camera side and inside its silhouette, join M when
+// connected to it. enabled = false: M as the colour windows found it.
+struct SurfaceGrowConfig {
+  bool enabled = true;
+  double max_rms_radii = 0.12;
+  double tolerance_radii = 0.12;
+  double noise_per_m2 = 0.003, noise_sigmas = 2.0;
+  int max_points = 2000;
+  int min_points = 30;
+  double edge_radii = 0.15;  // readings this near M's edge (in expected radii) stay out of the fit
+};
+
 // Sec. IV-A, partial fruit segmentation in HSV. OpenCV's HSV ranges: H in
 // [0, 180), S and V in [0, 255]. The hue window of a profile bounds where the
 // histogram peak is searched; the final thresholds come from the histogram
@@ -216,6 +236,7 @@ struct FruitSegmentationConfig {
   FruitSplitConfig split;
   FruitShapeConfig shape;
   RequestSphereConfig request_sphere;
+  SurfaceGrowConfig surface_grow;
 };
 
 // Eq. (crop) and the map r: a square ROI centred on the segmented fruit.

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <list>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
@@ -14,6 +15,7 @@
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_at_pixel.hpp"
 #include "pipeline/fruit_segmentation.hpp"
+#include "pipeline/fruit_surface_grow.hpp"
 #include "pipeline/hough2d.hpp"
 #include "pipeline/hough3d.hpp"
 #include "pipeline/line_decision.hpp"
@@ -356,6 +358,14 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob = nullptr;
+  // The target's mask grown on its surface in the depth (fruit.surface_grow),
+  // kept here so that blob may point at it.
+  std::list<FruitBlob> grown;
+  auto grown_on_surface = [&](const FruitBlob* b) {
+    if (!cfg.fruit.surface_grow.enabled) return b;
+    grown.push_back(grow_on_surface(*b, f.depth_m, f.K, cfg.fruit, candidates, cfg.fruit.surface_grow));
+    return static_cast<const FruitBlob*>(&grown.back());
+  };
   std::optional<FruitEstimate> analysed;  // the full analysis of blob, when done in the choice
   bool lines_found = false;               // the frame's lines are in r.lines already
   if (cfg.target_px) {
@@ -370,6 +380,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     if (cfg.target.branch_weight != 1.0 && !cfg.target.occluded_first) {
       // The lines, found exactly as for the best-ranked fruit, may move the
       // choice to a fruit a branch hides (step 5).
+      blob = grown_on_surface(blob);
       analysed = analyse_fruit(*blob, f, cfg, completion);
       if (analysed->occluded || cfg.always_detect_lines) {
         detect_lines(r, hsv, f, branch_exclusion(*blob, candidates, f, cfg),
@@ -401,6 +412,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     clock.finish();
     return r;
   }
+  if (!analysed) blob = grown_on_surface(blob);
   const FruitEstimate fruit = analysed ? *analysed : analyse_fruit(*blob, f, cfg, completion);
   clock.lap("completion_view_gradient");
   r.fruit = fruit;

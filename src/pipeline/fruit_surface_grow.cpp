@@ -1,0 +1,141 @@
+// The visible fruit grown on its own surface in the depth (see
+// fruit_surface_grow.hpp; docs/method.md, "The visible fruit grown on its
+// surface").
+#include "pipeline/fruit_surface_grow.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+namespace pushview {
+namespace {
+
+struct Sphere {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double r = 0;
+};
+
+// M's readings as camera points, every stride-th in u and v so that at most
+// about max_points enter the fit.
+// Readings nearer M's edge than edge_px are left out: at a silhouette the
+// sensor mixes the fruit's depth with what is behind it.
+std::vector<Eigen::Vector3d> mask_points(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics& K,
+                                         int max_points, double edge_px) {
+  cv::Mat padded, dist;
+  cv::copyMakeBorder(b.mask(b.bbox), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::distanceTransform(padded, dist, cv::DIST_L2, 3);
+  const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(b.area_px / std::max(1, max_points)))));
+  std::vector<Eigen::Vector3d> pts;
+  for (int v = b.bbox.y; v < b.bbox.y + b.bbox.height; v += stride) {
+    const uchar* m = b.mask.ptr<uchar>(v);
+    const float* z = depth_m.ptr<float>(v);
+    const float* d = dist.ptr<float>(v - b.bbox.y + 1) + 1 - b.bbox.x;
+    for (int u = b.bbox.x; u < b.bbox.x + b.bbox.width; u += stride)
+      if (m[u] && z[u] > 0 && d[u] >= edge_px) pts.push_back(backproject(K, u, v, z[u]));
+  }
+  return pts;
+}
+
+// The centre of a sphere of radius r through the points, by Gauss-Newton
+// from a start r behind their centroid along its ray. The radius is the
+// profile's (a free radius on a noisy cap of a few centimetres is no
+// better than the noise), so the fit says where the fruit's surface runs.
+std::optional<Sphere> fit_centre(const std::vector<Eigen::Vector3d>& pts, double r) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += p;
+  mean /= static_cast<double>(pts.size());
+  Sphere s{mean + r * mean.normalized(), r};
+  for (int it = 0; it < 8; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) {
+      const Eigen::Vector3d d = p - s.c;
+      const double n = d.norm();
+      if (n < 1e-9) continue;
+      const Eigen::Vector3d J = -d / n;
+      JtJ += J * J.transpose();
+      Jtr += J * (n - r);
+    }
+    const Eigen::Vector3d step = JtJ.ldlt().solve(-Jtr);
+    if (!step.allFinite()) return std::nullopt;
+    s.c += step;
+    if (step.norm() < 1e-5) break;
+  }
+  return s;
+}
+
+double rms_residual(const std::vector<Eigen::Vector3d>& pts, const Sphere& s) {
+  double sum = 0;
+  for (const auto& p : pts) sum += std::pow((p - s.c).norm() - s.r, 2);
+  return std::sqrt(sum / std::max<size_t>(1, pts.size()));
+}
+
+}  // namespace
+
+FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const Intrinsics& K,
+                          const FruitSegmentationConfig& fruit, const std::vector<FruitBlob>& others,
+                          const SurfaceGrowConfig& cfg) {
+  if (!cfg.enabled || blob.mask.empty() || depth_m.size() != blob.mask.size()) return blob;
+  const FruitProfile& p = profile_for(fruit, blob.type);
+  const double edge_px = cfg.edge_radii * 0.5 * p.diameter_m * K.fx / std::max(1e-6, blob.depth_median_m);
+  const std::vector<Eigen::Vector3d> pts = mask_points(blob, depth_m, K, cfg.max_points, edge_px);
+  if (static_cast<int>(pts.size()) < cfg.min_points) return blob;
+  // The radius: the profile's typical one, or the visible part's half
+  // extent when that is larger, within the plausible range.
+  const double extent_r = 0.5 * std::max(blob.bbox.width, blob.bbox.height) * blob.depth_median_m / K.fx;
+  const double r = std::clamp(std::max(0.5 * p.diameter_m, extent_r), 0.5 * p.min_diameter_m, 0.5 * p.max_diameter_m);
+  const std::optional<Sphere> s = fit_centre(pts, r);
+  // A sphere of a plausible fruit that the readings fit, centred behind
+  // the visible surface (a flat or concave patch fits a huge or a reversed one).
+  if (!s || s->c.z() <= blob.depth_median_m || rms_residual(pts, *s) > cfg.max_rms_radii * s->r) return blob;
+
+  // The sphere's silhouette box; readings on its camera-side surface join.
+  const Eigen::Vector2d c_px = project_px(K, s->c);
+  const double r_px = 1.1 * s->r * std::max(K.fx, K.fy) / std::max(1e-6, s->c.z() - s->r);
+  const cv::Rect image(0, 0, depth_m.cols, depth_m.rows);
+  const cv::Rect box = cv::Rect(static_cast<int>(std::floor(c_px.x() - r_px)), static_cast<int>(std::floor(c_px.y() - r_px)),
+                                static_cast<int>(std::ceil(2 * r_px)) + 1, static_cast<int>(std::ceil(2 * r_px)) + 1) &
+                       image;
+  if (box.empty()) return blob;
+  cv::Mat taken = cv::Mat::zeros(blob.mask.size(), CV_8UC1);  // other fruit never join
+  for (const FruitBlob& o : others)
+    if (o.mask.size() == taken.size() && o.mask.data != blob.mask.data) taken |= o.mask;
+  cv::Mat grown = blob.mask.clone();
+  for (int v = box.y; v < box.y + box.height; ++v) {
+    const float* z = depth_m.ptr<float>(v);
+    const uchar* t = taken.ptr<uchar>(v);
+    uchar* g = grown.ptr<uchar>(v);
+    for (int u = box.x; u < box.x + box.width; ++u) {
+      if (g[u] || t[u] || !(z[u] > 0)) continue;
+      const Eigen::Vector3d q = backproject(K, u, v, z[u]);
+      const double tol = std::max(cfg.tolerance_radii * s->r, cfg.noise_sigmas * cfg.noise_per_m2 * double(z[u]) * z[u]);
+      if (q.z() < s->c.z() && std::abs((q - s->c).norm() - s->r) <= tol) g[u] = 255;
+    }
+  }
+  // Only what touches M: a neighbour's surface grazing the sphere does not.
+  cv::Mat labels;
+  const int n = cv::connectedComponents(grown, labels, 8, CV_32S);
+  std::vector<uchar> keep(static_cast<size_t>(n), 0);
+  for (int v = blob.bbox.y; v < blob.bbox.y + blob.bbox.height; ++v) {
+    const uchar* m = blob.mask.ptr<uchar>(v);
+    const int* l = labels.ptr<int>(v);
+    for (int u = blob.bbox.x; u < blob.bbox.x + blob.bbox.width; ++u)
+      if (m[u]) keep[static_cast<size_t>(l[u])] = 1;
+  }
+  for (int v = 0; v < grown.rows; ++v) {
+    uchar* g = grown.ptr<uchar>(v);
+    const int* l = labels.ptr<int>(v);
+    for (int u = 0; u < grown.cols; ++u)
+      if (g[u] && !keep[static_cast<size_t>(l[u])]) g[u] = 0;
+  }
+  FruitBlob out = blob;
+  out.mask = grown;
+  out.bbox = cv::boundingRect(grown);
+  out.area_px = cv::countNonZero(grown);
+  return out;
+}
+
+}  // namespace pushview

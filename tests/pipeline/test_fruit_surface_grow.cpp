@@ -1,0 +1,119 @@
+// The visible fruit grown on its surface (fruit_surface_grow.hpp,
+// docs/method.md "The visible fruit grown on its surface"): the colour
+// windows miss a bicolour apple's yellow band; its depth is the apple's, so
+// the band joins M. A leaf in front of the apple and a touching neighbour
+// do not; nor does anything when the key is off.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "pipeline/ellipse_completion.hpp"
+#include "pipeline/fruit_surface_grow.hpp"
+#include "pipeline/pipeline.hpp"
+#include "support/raycast.hpp"
+
+using namespace pushview;
+using namespace pushview::test;
+
+namespace {
+
+const cv::Vec3b kRed{40, 30, 185};
+const cv::Vec3b kYellow{60, 200, 225};  // a Golden-type streak: hue ~25, outside the red band
+const cv::Vec3b kLeaf{40, 120, 50};
+
+// An apple at the image centre with a yellow band across its upper third
+// (painted on the rendered colour; the depth is the apple's).
+Rendered bicolour_apple(const Intrinsics& K, double z, std::mt19937& rng) {
+  RayScene s;
+  s.K = K;
+  s.background_z = z + 0.8;
+  s.ellipsoids.push_back({backproject(K, 0.5 * K.width, 0.5 * K.height, z), {0.037, 0.037, 0.037}, kRed});
+  Rendered r = render(s);
+  const double r_px = 0.037 * K.fx / z;
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u)
+      if (r.ids.at<int>(v, u) == 0 && v < 0.5 * K.height - 0.2 * r_px && v > 0.5 * K.height - 0.7 * r_px)
+        r.frame.bgr.at<cv::Vec3b>(v, u) = kYellow;
+  add_depth_noise(r.frame.depth_m, rng, 0.002);
+  return r;
+}
+
+double visible_recall(const PipelineResult& res, const Rendered& r, int id) {
+  const cv::Mat truth = r.ids == id;
+  return double(cv::countNonZero(res.fruit->mask_visible & truth)) / cv::countNonZero(truth);
+}
+
+}  // namespace
+
+TEST_CASE("a bicolour apple's yellow band joins its visible mask through the depth; off, it stays out", "[fruit][grow]") {
+  std::mt19937 rng(11);
+  for (const auto& [K, z] : {std::pair{centred_camera(640, 480, 615), 0.7}, std::pair{centred_camera(240, 240, 917), 1.0}}) {
+    const Rendered r = bicolour_apple(K, z, rng);
+    PipelineConfig cfg;
+    cfg.fruit_type = FruitType::Apple;
+    const EllipseCompletion ellipse(cfg.ellipse);
+    const PipelineResult on = run_pipeline(r.frame, cfg, ellipse);
+    cfg.fruit.surface_grow.enabled = false;
+    const PipelineResult off = run_pipeline(r.frame, cfg, ellipse);
+    REQUIRE(on.fruit);
+    REQUIRE(off.fruit);
+    INFO("camera " << K.width << "x" << K.height << ": recall on " << visible_recall(on, r, 0) << ", off "
+                   << visible_recall(off, r, 0));
+    CHECK(visible_recall(off, r, 0) < 0.85);  // the band is not red
+    CHECK(visible_recall(on, r, 0) >= 0.95);
+    // Nothing beyond the apple joins.
+    CHECK(cv::countNonZero(on.fruit->mask_visible & (r.ids != 0)) <= 0.02 * cv::countNonZero(r.ids == 0));
+  }
+}
+
+TEST_CASE("a leaf in front of the apple and a touching neighbour do not join its mask", "[fruit][grow]") {
+  const Intrinsics K = centred_camera(640, 480, 615);
+  RayScene s;
+  s.K = K;
+  s.background_z = 1.5;
+  const double z = 0.7;
+  const Eigen::Vector3d c = backproject(K, 320, 240, z);
+  s.ellipsoids.push_back({c, {0.037, 0.037, 0.037}, kRed});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(0.0, 0.03, -0.045), {0.03, 0.02, 0.003}, kLeaf});  // 1 cm in front of the surface
+  s.ellipsoids.push_back({c + Eigen::Vector3d(0.074, 0.0, 0.0), {0.037, 0.037, 0.037}, kRed});  // touching
+  const Rendered r = render(s);
+  PipelineConfig cfg;
+  FruitBlob blob;
+  blob.type = FruitType::Apple;
+  blob.mask = (r.ids == 0);
+  blob.bbox = cv::boundingRect(blob.mask);
+  blob.area_px = cv::countNonZero(blob.mask);
+  blob.depth_median_m = z - 0.03;
+  // Only the upper half was segmented: the rest grows back, the leaf and the neighbour do not.
+  blob.mask(cv::Rect(0, 240, 640, 240)).setTo(0);
+  blob.bbox = cv::boundingRect(blob.mask);
+  blob.area_px = cv::countNonZero(blob.mask);
+  FruitBlob neighbour;
+  neighbour.type = FruitType::Apple;
+  neighbour.mask = (r.ids == 2);
+  neighbour.bbox = cv::boundingRect(neighbour.mask);
+  const FruitBlob grown = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {neighbour}, cfg.fruit.surface_grow);
+  const int apple = cv::countNonZero(r.ids == 0);
+  CHECK(cv::countNonZero(grown.mask & (r.ids == 0)) >= 0.95 * apple);
+  CHECK(cv::countNonZero(grown.mask & (r.ids == 1)) == 0);
+  CHECK(cv::countNonZero(grown.mask & (r.ids == 2)) == 0);
+  CHECK(grown.area_px == cv::countNonZero(grown.mask));
+}
+
+TEST_CASE("without depth, or with the key off, the mask stays as found", "[fruit][grow]") {
+  const Intrinsics K = centred_camera(320, 240, 300);
+  FruitBlob blob;
+  blob.type = FruitType::Apple;
+  blob.mask = cv::Mat::zeros(240, 320, CV_8UC1);
+  cv::circle(blob.mask, cv::Point(160, 120), 15, 255, cv::FILLED);
+  blob.bbox = cv::boundingRect(blob.mask);
+  blob.area_px = cv::countNonZero(blob.mask);
+  blob.depth_median_m = 0.8;
+  const cv::Mat no_depth = cv::Mat::zeros(240, 320, CV_32FC1);
+  SurfaceGrowConfig cfg;
+  FruitSegmentationConfig fruit;
+  CHECK(cv::countNonZero(grow_on_surface(blob, no_depth, K, fruit, {}, cfg).mask != blob.mask) == 0);
+  const cv::Mat flat(240, 320, CV_32FC1, cv::Scalar(0.8f));
+  cfg.enabled = false;
+  CHECK(cv::countNonZero(grow_on_surface(blob, flat, K, fruit, {}, cfg).mask != blob.mask) == 0);
+}
