@@ -140,6 +140,7 @@ template <class F> void visit(PushConfig& c, F&& f) {
 template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("occluded_first", c.occluded_first); f("occluded_weight", c.occluded_weight);
   f("branch_weight", c.branch_weight); f("branch_min_cross_diameters", c.branch_min_cross_diameters);
+  f("centre_weight", c.centre_weight);
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("border_weight", c.border_weight);
   f("centre_window_share", c.centre_window_share); f("centre_sphere", c.centre_sphere);
 }

@@ -501,6 +501,10 @@ struct TargetChoiceConfig {
   // part in the choice.
   double branch_weight = 2.0;
   double branch_min_cross_diameters = 0.3;
+  // Score factor of a candidate whose visible part holds the image centre
+  // pixel: the camera, or a crop around a detection, is aimed at it. 1: no
+  // such preference.
+  double centre_weight = 4.0;
   // The camera is aimed at the fruit of interest: without a requested
   // target, the central window of this share of the image's width and
   // height is searched again with its own histograms (a frame-wide

@@ -217,8 +217,9 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
 // centrality of its completed centre, by occluded_weight when the geometric
 // completion finds it occluded (r_o), and by border_weight when its
 // completion reaches the image border (a fruit cut by the frame is not the
-// one aimed at). target.occluded_first restores the strict rule: occluded
-// candidates first.
+// one aimed at), and by centre_weight when its visible part holds the
+// image centre pixel (the camera, or a crop, is aimed at it).
+// target.occluded_first restores the strict rule: occluded candidates first.
 struct RankedCandidate {
   const FruitBlob* blob = nullptr;
   FruitEstimate quick;  // the geometric (ellipse) analysis
@@ -231,6 +232,7 @@ std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candi
   const EllipseCompletion quick(cfg.ellipse);
   const Eigen::Vector2d centre(0.5 * (f.bgr.cols - 1), 0.5 * (f.bgr.rows - 1));
   const double sigma = tc.centrality_sigma_diagonal * 2.0 * centre.norm();
+  const cv::Point centre_px(static_cast<int>(std::lround(centre.x())), static_cast<int>(std::lround(centre.y())));
   std::vector<RankedCandidate> out;
   for (const auto& c : candidates) {
     RankedCandidate rc{&c, analyse_fruit(c, f, cfg, quick), 0};
@@ -245,6 +247,7 @@ std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candi
       const cv::Rect bb = cv::boundingRect(e.mask_full);
       const bool at_border = bb.x <= 0 || bb.y <= 0 || bb.x + bb.width >= f.bgr.cols || bb.y + bb.height >= f.bgr.rows;
       if (at_border) rc.score *= tc.border_weight;
+      if (c.mask.at<uchar>(centre_px)) rc.score *= tc.centre_weight;
     }
     out.push_back(std::move(rc));
   }

@@ -84,3 +84,36 @@ TEST_CASE("of two occluded apples the one a branch hides is the target, the more
   cfg.target.branch_weight = 1.0;  // the rule before step 5
   CHECK(target_id(cfg) == 0);
 }
+
+TEST_CASE("the apple at the image centre is the target over an occluded one beside it; without the centre rule it is not",
+          "[target][centre]") {
+  // A crop around a detection: the detected apple, unoccluded, at the
+  // centre pixel; a neighbour beside it, nearer and half hidden by a leaf.
+  RayScene s;
+  s.K = centred_camera(240, 240, 917);
+  s.K.cx = -300.5, s.K.cy = 180.5;  // a crop off the full frame's centre
+  s.background_z = 2.0;
+  const cv::Vec3b red{40, 30, 185};
+  const cv::Vec3b leaf{40, 120, 50};
+  s.ellipsoids.push_back({backproject(s.K, 120, 120, 1.0), {0.036, 0.036, 0.036}, red});
+  const Eigen::Vector3d n = backproject(s.K, 180, 140, 0.85);
+  s.ellipsoids.push_back({n, {0.04, 0.04, 0.04}, red});
+  s.ellipsoids.push_back({n + Eigen::Vector3d(0.0, 0.025, -0.05), {0.045, 0.022, 0.003}, leaf});
+  const Rendered rd = render(s);
+  PipelineConfig cfg;
+  cfg.fruit_type = FruitType::Apple;
+  const EllipseCompletion ellipse(cfg.ellipse);
+  auto target_id = [&](const PipelineConfig& c) {
+    const PipelineResult r = run_pipeline(rd.frame, c, ellipse);
+    if (!r.fruit) return -2;
+    int best = -1, best_n = 0;
+    for (int id : {0, 1}) {
+      const int k = cv::countNonZero(r.fruit->mask_visible & (rd.ids == id));
+      if (k > best_n) best = id, best_n = k;
+    }
+    return best;
+  };
+  CHECK(target_id(cfg) == 0);
+  cfg.target.centre_weight = 1.0;
+  CHECK(target_id(cfg) == 1);
+}
