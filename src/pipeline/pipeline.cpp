@@ -218,7 +218,9 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
 // completion finds it occluded (r_o), and by border_weight when its
 // completion reaches the image border (a fruit cut by the frame is not the
 // one aimed at), and by centre_weight when its visible part holds the
-// image centre pixel (the camera, or a crop, is aimed at it).
+// image centre pixel (the camera, or a crop, is aimed at it) and colour
+// found it: the first colour_found candidates (the depth sphere at the
+// centre holds it by construction, and on a noisy far surface may be none).
 // target.occluded_first restores the strict rule: occluded candidates first.
 struct RankedCandidate {
   const FruitBlob* blob = nullptr;
@@ -227,7 +229,7 @@ struct RankedCandidate {
 };
 
 std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candidates, const Frame& f,
-                                             const PipelineConfig& cfg) {
+                                             const PipelineConfig& cfg, size_t colour_found) {
   const TargetChoiceConfig& tc = cfg.target;
   const EllipseCompletion quick(cfg.ellipse);
   const Eigen::Vector2d centre(0.5 * (f.bgr.cols - 1), 0.5 * (f.bgr.rows - 1));
@@ -247,7 +249,7 @@ std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candi
       const cv::Rect bb = cv::boundingRect(e.mask_full);
       const bool at_border = bb.x <= 0 || bb.y <= 0 || bb.x + bb.width >= f.bgr.cols || bb.y + bb.height >= f.bgr.rows;
       if (at_border) rc.score *= tc.border_weight;
-      if (c.mask.at<uchar>(centre_px)) rc.score *= tc.centre_weight;
+      if (out.size() < colour_found && c.mask.at<uchar>(centre_px)) rc.score *= tc.centre_weight;
     }
     out.push_back(std::move(rc));
   }
@@ -357,6 +359,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   // fruit's there (fruit.request_window_diameters).
   std::vector<FruitBlob> candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, cfg.fruit, type, max_candidates);
   if (!cfg.target_px) add_centre_window_fruits(candidates, hsv, f, cfg, type, max_candidates);
+  const size_t colour_found = candidates.size();
   if (!cfg.target_px && cfg.target.centre_sphere) add_centre_sphere(candidates, hsv, f, cfg, type);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
@@ -376,7 +379,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   } else if (candidates.size() == 1) {
     blob = &candidates.front();
   } else if (!candidates.empty()) {
-    std::vector<RankedCandidate> ranked = rank_candidates(candidates, f, cfg);
+    std::vector<RankedCandidate> ranked = rank_candidates(candidates, f, cfg, colour_found);
     const RankedCandidate* best = best_ranked(ranked, cfg.target.occluded_first);
     blob = best->blob;
     const FruitBlob* first = blob;

@@ -78,6 +78,8 @@ TEST_CASE("of two occluded apples the one a branch hides is the target, the more
     }
     return best;
   };
+  // Apple 0 holds the image centre pixel; the branch rule alone is tested.
+  cfg.target.centre_weight = 1.0;
   CHECK(target_id(cfg) == 2);
   const PipelineResult r = run_pipeline(rd.frame, cfg, ellipse);
   CHECK(r.status == Status::Ok);
