@@ -72,6 +72,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("request_window_diameters", c.request_window_diameters);
   f("split", c.split); f("shape", c.shape); f("request_sphere", c.request_sphere);
   f("surface_grow", c.surface_grow);
+  f("depthless_fallback", c.depthless_fallback);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {
   f("d_roi_px", c.d_roi_px); f("adaptive_scale", c.adaptive_scale);

@@ -216,6 +216,15 @@ struct FruitSegmentationConfig {
   // Off by default (every pixel without a reading dropped, as before): on
   // benchmarks/scenes it lets non-fruit pixels in (size MAPE 0.09 -> 0.15).
   bool keep_depth_holes = false;
+  // A ripe-coloured fruit without depth (nearer than a time-of-flight
+  // camera's 0.5 m, outside its depth field of view, dark or shiny skin):
+  // when the search with depth finds no fruit (auto) or none at the named
+  // pixel, the search is run again taking such blobs as fruit at the depth
+  // their size gives (the profile's typical diameter). Green windows need
+  // the depth's shape evidence and stay out. false: no_fruit.
+  bool depthless_fallback = true;
+  // Set by the pipeline for that second search only; not a key of the file.
+  bool depthless_pass = false;
   double hole_reach_diameters = 0.08;
   double min_depth_coverage = 0.2;  // share of a piece with a depth reading; less is colour without depth
   double max_piece_vs_diameter = 1.6;   // a piece wider than this times the expected diameter is no fruit

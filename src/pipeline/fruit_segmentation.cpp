@@ -204,6 +204,7 @@ struct Piece {
   double area;
   double depth;
   bool cluster;  // wider than one fruit: touching fruits, split at full resolution
+  bool depthless = false;  // no reading: depth is the one its size gives (depthless_pass)
 };
 
 // Fills holes smaller than a fraction of the blob (specular highlights are
@@ -242,6 +243,7 @@ struct Candidate {
   bool disc = false;
   cv::Point2d disc_centre_px;
   double disc_radius_px = 0, z_lo_m = 0, z_hi_m = 0;
+  bool depthless = false;  // no reading: depth_m is the one its size gives (depthless_pass)
 };
 
 // The pixels of `mask` inside a disc and a depth range (CV_8UC1 0/255);
@@ -357,15 +359,24 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
       for (int c = bb.x; c < bb.x + bb.width; ++c)
         if (lr[c] == l && vr[c]) zs.push_back(dr[c]);
     }
-    if (zs.size() < cfg.min_depth_coverage * area) continue;  // colour without depth: not a reachable fruit
-    const double z_piece = median_of(zs);
+    double z_piece = 0;
+    bool depthless = false;
+    if (zs.size() >= cfg.min_depth_coverage * area) {
+      z_piece = median_of(zs);
+    } else if (cfg.depthless_pass && !green && zs.empty()) {
+      // No reading at all: at the depth its size gives, as a whole fruit.
+      z_piece = std::clamp(prof.diameter_m * f_small / std::max(bb.width, bb.height), cfg.min_depth_m, cfg.max_depth_m);
+      depthless = true;
+    } else {
+      continue;  // colour without depth: not a reachable fruit
+    }
     if (area * a2 < cfg.min_piece_area_fraction * min_blob_area(prof, fx, z_piece, cfg)) continue;
     // Larger than a fruit: a cluster of touching fruits (split later) or
     // something that is no fruit.
     const double extent = std::max(bb.width, bb.height) / (prof.diameter_m * f_small / z_piece);
     const bool cluster = extent > cfg.max_piece_vs_diameter;
     if (cluster && (!cfg.split.enabled || extent > cfg.split.max_cluster_vs_diameter)) continue;
-    pieces.push_back({l, bb, double(area), z_piece, cluster});
+    pieces.push_back({l, bb, double(area), z_piece, cluster, depthless});
   }
   std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) { return a.area > b.area; });
   const cv::Point2d centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
@@ -378,8 +389,9 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
     std::vector<int> members{pieces[i].label};
     cv::Rect bb = pieces[i].bbox;
     double area = pieces[i].area;
-    for (size_t k = i + 1; k < pieces.size() && !pieces[i].cluster; ++k) {
-      if (used[k] || pieces[k].cluster || std::abs(pieces[k].depth - pieces[i].depth) > cfg.merge_depth_m) continue;
+    for (size_t k = i + 1; k < pieces.size() && !pieces[i].cluster && !pieces[i].depthless; ++k) {
+      if (used[k] || pieces[k].cluster || pieces[k].depthless || std::abs(pieces[k].depth - pieces[i].depth) > cfg.merge_depth_m)
+        continue;
       const cv::Rect joined = bb | pieces[k].bbox;
       if (std::max(joined.width, joined.height) > cfg.max_merged_vs_diameter * diam) continue;  // larger than one fruit
       used[k] = true;
@@ -394,7 +406,7 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
     const cv::Point2d c(bb.x + 0.5 * bb.width, bb.y + 0.5 * bb.height);
     const double r = cv::norm(c - centre);
     const double score = area * a2 * std::exp(-0.5 * r * r / (sigma * sigma));
-    Candidate cand{t, *band, cv::Mat::zeros(mask.size(), CV_8UC1), bb, score, pieces[i].cluster, &prof, pieces[i].depth, green, false, {}, 0, 0, 0};
+    Candidate cand{t, *band, cv::Mat::zeros(mask.size(), CV_8UC1), bb, score, pieces[i].cluster, &prof, pieces[i].depth, green, false, {}, 0, 0, 0, pieces[i].depthless};
     for (int row = bb.y; row < bb.y + bb.height; ++row) {
       const int* lr = labels.ptr<int>(row);
       uchar* o = cand.small_mask.ptr<uchar>(row);
@@ -430,7 +442,7 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
     cv::dilate(local & in_range, near_fruit, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
     in_range |= (depth_m(box) <= 0) & near_fruit;
   }
-  local &= in_range;
+  if (!cand.depthless) local &= in_range;
   if (cand.disc)
     local = disc_part(local, depth_m(box), cand.disc_centre_px, cand.disc_radius_px, cand.z_lo_m, cand.z_hi_m, box.tl());
   else if (cand.green)
@@ -471,6 +483,9 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
   blob.area_px = cv::countNonZero(mbox);
   if (blob.area_px < cfg.min_blob_area_px) return blob;
   measure_blob(blob, box, depth_m, cfg);
+  if (cand.depthless && blob.depth_median_m <= 0)  // no reading: the depth its size gives
+    blob.depth_median_m = std::clamp(cand.profile->diameter_m * fx / std::max(blob.bbox.width, blob.bbox.height),
+                                     cfg.min_depth_m, cfg.max_depth_m);
   return blob;
 }
 

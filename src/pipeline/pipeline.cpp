@@ -331,6 +331,17 @@ void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, c
     if (static_cast<int>(candidates.size()) < kMaxRequestCandidates) candidates.push_back(std::move(*b));
 }
 
+// Sec. IV-A again when the search with depth finds nothing: ripe-coloured
+// blobs without any depth reading, at the depth their size gives
+// (fruit.depthless_fallback).
+std::vector<FruitBlob> segment_fruit_without_depth(const cv::Mat& hsv, const Frame& f, const PipelineConfig& cfg,
+                                                   std::optional<FruitType> type, int max_candidates) {
+  FruitSegmentationConfig fc = cfg.fruit;
+  fc.depthless_pass = true;
+  fc.green_cultivars = false;  // a green window needs the depth's shape evidence
+  return segment_fruit_candidates(hsv, f.depth_m, f.K, fc, type, max_candidates);
+}
+
 // No fruit is a branch: the target's pixels and every fruit-shaped candidate's.
 cv::Mat branch_exclusion(const FruitBlob& target, const std::vector<FruitBlob>& candidates, const Frame& f,
                          const PipelineConfig& cfg) {
@@ -361,6 +372,8 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   if (!cfg.target_px) add_centre_window_fruits(candidates, hsv, f, cfg, type, max_candidates);
   const size_t colour_found = candidates.size();
   if (!cfg.target_px && cfg.target.centre_sphere) add_centre_sphere(candidates, hsv, f, cfg, type);
+  if (!cfg.target_px && candidates.empty() && cfg.fruit.depthless_fallback)
+    candidates = segment_fruit_without_depth(hsv, f, cfg, type, max_candidates);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob = nullptr;
@@ -410,6 +423,10 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
       candidates.push_back(std::move(*b));
       blob = &candidates.back();
     }
+  }
+  if (cfg.target_px && !blob && cfg.fruit.depthless_fallback) {
+    candidates = segment_fruit_without_depth(hsv, f, cfg, type, kMaxRequestCandidates);
+    blob = requested_target(candidates, *cfg.target_px, f, cfg);
   }
   clock.lap("target_choice");
   if (!blob) {
