@@ -95,18 +95,22 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
   // The sphere's silhouette box; readings on its camera-side surface join.
   const Eigen::Vector2d c_px = project_px(K, s->c);
   const double r_px = 1.1 * s->r * std::max(K.fx, K.fy) / std::max(1e-6, s->c.z() - s->r);
+  const double far_px = 4.0 * (depth_m.cols + depth_m.rows);  // a centre far off the image: nothing to grow
+  if (!c_px.allFinite() || !(r_px < far_px) || c_px.cwiseAbs().maxCoeff() > far_px) return blob;
   const cv::Rect image(0, 0, depth_m.cols, depth_m.rows);
   const cv::Rect box = cv::Rect(static_cast<int>(std::floor(c_px.x() - r_px)), static_cast<int>(std::floor(c_px.y() - r_px)),
                                 static_cast<int>(std::ceil(2 * r_px)) + 1, static_cast<int>(std::ceil(2 * r_px)) + 1) &
                        image;
   if (box.empty()) return blob;
-  cv::Mat taken = cv::Mat::zeros(blob.mask.size(), CV_8UC1);  // other fruit never join
+  // Work inside the box and M's own box only.
+  const cv::Rect work = box | blob.bbox;
+  cv::Mat taken = cv::Mat::zeros(work.size(), CV_8UC1);  // other fruit never join
   for (const FruitBlob& o : others)
-    if (o.mask.size() == taken.size() && o.mask.data != blob.mask.data) taken |= o.mask;
+    if (o.mask.size() == blob.mask.size() && o.mask.data != blob.mask.data) taken |= o.mask(work);
   cv::Mat grown = blob.mask.clone();
   for (int v = box.y; v < box.y + box.height; ++v) {
     const float* z = depth_m.ptr<float>(v);
-    const uchar* t = taken.ptr<uchar>(v);
+    const uchar* t = taken.ptr<uchar>(v - work.y) - work.x;
     uchar* g = grown.ptr<uchar>(v);
     for (int u = box.x; u < box.x + box.width; ++u) {
       if (g[u] || t[u] || !(z[u] > 0)) continue;
@@ -116,19 +120,20 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
     }
   }
   // Only what touches M: a neighbour's surface grazing the sphere does not.
-  cv::Mat labels;
-  const int n = cv::connectedComponents(grown, labels, 8, CV_32S);
+  cv::Mat grown_work = grown(work), labels;
+  const int n = cv::connectedComponents(grown_work, labels, 8, CV_32S);
   std::vector<uchar> keep(static_cast<size_t>(n), 0);
-  for (int v = blob.bbox.y; v < blob.bbox.y + blob.bbox.height; ++v) {
-    const uchar* m = blob.mask.ptr<uchar>(v);
+  const cv::Mat m_work = blob.mask(work);
+  for (int v = 0; v < work.height; ++v) {
+    const uchar* m = m_work.ptr<uchar>(v);
     const int* l = labels.ptr<int>(v);
-    for (int u = blob.bbox.x; u < blob.bbox.x + blob.bbox.width; ++u)
+    for (int u = 0; u < work.width; ++u)
       if (m[u]) keep[static_cast<size_t>(l[u])] = 1;
   }
-  for (int v = 0; v < grown.rows; ++v) {
-    uchar* g = grown.ptr<uchar>(v);
+  for (int v = 0; v < work.height; ++v) {
+    uchar* g = grown_work.ptr<uchar>(v);
     const int* l = labels.ptr<int>(v);
-    for (int u = 0; u < grown.cols; ++u)
+    for (int u = 0; u < work.width; ++u)
       if (g[u] && !keep[static_cast<size_t>(l[u])]) g[u] = 0;
   }
   FruitBlob out = blob;

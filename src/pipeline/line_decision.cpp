@@ -25,12 +25,18 @@ int hidden_pixels_crossed(const std::vector<Segment3D>& lines, const FruitEstima
   for (const Segment3D& s : lines) {
     if (s.p0_m.z() <= 0 || s.p1_m.z() <= 0) continue;
     const double len_px = (project_px(K, s.p1_m) - project_px(K, s.p0_m)).norm();
-    const int n = std::max(2, static_cast<int>(std::ceil(len_px)) + 1);  // one sample per pixel
+    // One sample per pixel, at most a few image diagonals' worth (a line
+    // nearly through the camera centre projects far beyond the image).
+    const double cap = 4.0 * (fruit.mask_full.cols + fruit.mask_full.rows);
+    const int n = std::max(2, static_cast<int>(std::ceil(std::min(len_px, cap))) + 1);
     int hidden = 0, visible = 0;
+    cv::Point last(-1, -1);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d p = s.p0_m + (s.p1_m - s.p0_m) * (double(i) / (n - 1));
       const Eigen::Vector2d q = project_px(K, p);
       const cv::Point px(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
+      if (px == last) continue;  // samples even in 3D bunch in the image where the line recedes: count pixels
+      last = px;
       if (!image.contains(px) || !fruit.mask_full.at<uchar>(px)) continue;
       if (fruit.mask_visible.at<uchar>(px))
         ++visible;

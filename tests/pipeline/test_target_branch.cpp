@@ -47,6 +47,13 @@ TEST_CASE("a line crossing a fruit's hidden half in front of it counts its chord
   CHECK(hidden_pixels_crossed({column(K, 115, 1.1)}, e, K) == 0);  // behind the centre
   CHECK(hidden_pixels_crossed({column(K, 85, 0.9)}, e, K) == 0);   // over the visible half
   CHECK(hidden_pixels_crossed({column(K, 150, 0.9)}, e, K) == 0);  // beside the fruit
+  // A line from just in front of the camera centre projects far beyond the
+  // image: it is sampled over a bounded length, and counts nothing here.
+  const Segment3D from_lens{Eigen::Vector3d(1e-3, 0, 1e-6), backproject(K, 115, 100, 0.9)};
+  INFO("from the lens: " << hidden_pixels_crossed({from_lens}, e, K));
+  // It crosses the hidden half from u = 130 to 115: about 16 pixels.
+  CHECK(hidden_pixels_crossed({from_lens}, e, K) >= 12);
+  CHECK(hidden_pixels_crossed({from_lens}, e, K) <= 20);
   // The longest crossing over several lines.
   CHECK(hidden_pixels_crossed({column(K, 150, 0.9), column(K, 115, 0.9), column(K, 125, 0.9)}, e, K) == in_front);
 }
