@@ -75,16 +75,7 @@ TEST_CASE("of two occluded apples the one a branch hides is the target, the more
   const Rendered rd = render(s);
   PipelineConfig cfg;
   const EllipseCompletion ellipse(cfg.ellipse);
-  auto target_id = [&](const PipelineConfig& c) {
-    const PipelineResult r = run_pipeline(rd.frame, c, ellipse);
-    if (!r.fruit) return -2;
-    int best = -1, best_n = 0;
-    for (int id : {0, 2}) {
-      const int n = cv::countNonZero(r.fruit->mask_visible & (rd.ids == id));
-      if (n > best_n) best = id, best_n = n;
-    }
-    return best;
-  };
+  auto target_id = [&](const PipelineConfig& c) { return chosen_object(run_pipeline(rd.frame, c, ellipse), rd.ids, {0, 2}); };
   // Apple 0 holds the image centre pixel; the branch rule alone is tested.
   cfg.target.centre_weight = 1.0;
   CHECK(target_id(cfg) == 2);
@@ -112,16 +103,7 @@ TEST_CASE("the apple at the image centre is the target over an occluded one besi
   PipelineConfig cfg;
   cfg.fruit_type = FruitType::Apple;
   const EllipseCompletion ellipse(cfg.ellipse);
-  auto target_id = [&](const PipelineConfig& c) {
-    const PipelineResult r = run_pipeline(rd.frame, c, ellipse);
-    if (!r.fruit) return -2;
-    int best = -1, best_n = 0;
-    for (int id : {0, 1}) {
-      const int k = cv::countNonZero(r.fruit->mask_visible & (rd.ids == id));
-      if (k > best_n) best = id, best_n = k;
-    }
-    return best;
-  };
+  auto target_id = [&](const PipelineConfig& c) { return chosen_object(run_pipeline(rd.frame, c, ellipse), rd.ids, {0, 1}); };
   CHECK(target_id(cfg) == 0);
   cfg.target.centre_weight = 1.0;
   CHECK(target_id(cfg) == 1);

@@ -31,14 +31,7 @@ TEST_CASE("the aimed-at fruit of a hue the frame's other fruit outnumber is foun
     const EllipseCompletion ellipse(cfg.ellipse);
     INFO("camera " << size.width << "x" << size.height);
     auto target_id = [&](const PipelineConfig& c) {
-      const PipelineResult r = run_pipeline(rd.frame, c, ellipse);
-      if (!r.fruit) return -2;
-      int best = -1, best_n = 0;
-      for (int id = 0; id < 7; ++id) {
-        const int n = cv::countNonZero(r.fruit->mask_visible & (rd.ids == id));
-        if (n > best_n) best = id, best_n = n;
-      }
-      return best;
+      return chosen_object(run_pipeline(rd.frame, c, ellipse), rd.ids, {0, 1, 2, 3, 4, 5, 6});
     };
     CHECK(target_id(cfg) == 0);
     // The frame-wide search alone takes one of the edge apples (or none).

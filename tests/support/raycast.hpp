@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <vector>
@@ -125,6 +126,18 @@ inline double max_endpoint_distance(const Segment3D& s, const Eigen::Vector3d& a
   const Eigen::Vector3d d = (b - a).normalized();
   auto dist = [&](const Eigen::Vector3d& p) { return (p - a - d * (p - a).dot(d)).norm(); };
   return std::max(dist(s.p0_m), dist(s.p1_m));
+}
+
+// Which of the objects `object_ids` (ids of render()) the result's visible
+// fruit overlaps most: -1 none of them, -2 no fruit at all.
+inline int chosen_object(const PipelineResult& r, const cv::Mat& ids, std::initializer_list<int> object_ids) {
+  if (!r.fruit) return -2;
+  int best = -1, best_n = 0;
+  for (int id : object_ids) {
+    const int n = cv::countNonZero(r.fruit->mask_visible & (ids == id));
+    if (n > best_n) best = id, best_n = n;
+  }
+  return best;
 }
 
 // A pinhole camera with its principal point at the image centre.
