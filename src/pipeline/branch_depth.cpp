@@ -24,7 +24,8 @@ cv::Mat depth_ridges(const cv::Mat& depth_raw_m, const Intrinsics& K, double max
   const cv::Mat depth_m = depth_for_branches(depth_raw_m, cfg);
   const double f = 0.5 * (K.fx + K.fy);
   const float zmax = static_cast<float>(max_depth_m);
-  const double offsets_m[2] = {cfg.offset_near_m, cfg.offset_far_m};
+  // Offsets times f, so that the step in pixels is one division per pixel.
+  const double offsets_f[2] = {cfg.offset_near_m * f, cfg.offset_far_m * f};
   const int rows = depth_m.rows, cols = depth_m.cols;
   // A side is "behind" when deeper by the margin, or (holes_are_far) without
   // a reading; a side outside the image is unknown and fails.
@@ -43,12 +44,13 @@ cv::Mat depth_ridges(const cv::Mat& depth_raw_m, const Intrinsics& K, double max
       const float margin = static_cast<float>(cfg.margin_m + cfg.margin_per_m2 * double(zc) * zc);
       bool ridge = false;
       for (int s = 0; s < 2 && !ridge; ++s) {
-        if (offsets_m[s] <= 0) continue;
-        const double d_px = std::max(1.5, offsets_m[s] * f / zc);
+        if (offsets_f[s] <= 0) continue;
+        const double d_px = std::max(1.5, offsets_f[s] / zc);
         // Four directions of unit length: horizontal, vertical and the two
-        // diagonals, as (column, row) steps; two roundings serve all four
-        // (lround is odd: lround(-x) = -lround(x)).
-        const int a = static_cast<int>(std::lround(d_px)), b = static_cast<int>(std::lround(d_px * M_SQRT1_2));
+        // diagonals, as (column, row) steps; two roundings serve all four.
+        // Both lengths are at least 1, where x + 0.5 truncated rounds as
+        // lround does (half away from zero), without the library call.
+        const int a = static_cast<int>(d_px + 0.5), b = static_cast<int>(d_px * M_SQRT1_2 + 0.5);
         const int steps[4][2] = {{a, 0}, {0, a}, {b, b}, {b, -b}};
         for (int k = 0; k < 4 && !ridge; ++k) {
           const int dc = steps[k][0], dr = steps[k][1];
