@@ -8,6 +8,7 @@
 
 #include "bench/bench.hpp"
 #include "bench/machine_info.hpp"
+#include "metrics/bootstrap.hpp"
 #include "core/input_error.hpp"
 
 namespace pushview {
@@ -74,6 +75,11 @@ json bench_metrics_head(const std::vector<SceneScore>& scenes, const Summary& su
   json j;
   j["format"] = "pushview-metrics/1";
   j["summary"] = json(summary_to_json(summary));
+  // How far each summary figure would move on another draw of scenes
+  // (metrics/bootstrap.hpp): [low, high] of the 95% percentile interval.
+  json ci = json::object();
+  for (const auto& [m, iv] : summary_intervals(scenes)) ci[m] = {r3(iv.lo), r3(iv.hi)};
+  j["summary_ci95"] = ci;
   int failed = 0;
   for (const auto& s : scenes) failed += s.error.empty() ? 0 : 1;
   j["scenes_total"] = scenes.size();

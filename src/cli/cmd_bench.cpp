@@ -22,6 +22,7 @@
 #include "bench/bench_scenes.hpp"
 #include "dataset/config_io.hpp"
 #include "core/input_error.hpp"
+#include "metrics/bootstrap.hpp"
 #include "report/compare.hpp"
 
 #if __has_include("sim/push_sim.hpp")
@@ -55,6 +56,21 @@ std::function<void(const Scene&)> push_model_check() {
 #endif
 }
 
+// How far each summary figure would move on another draw of scenes
+// (metrics/bootstrap.hpp), on one line.
+void print_intervals(const std::vector<SceneScore>& scenes) {
+  const auto ci = summary_intervals(scenes);
+  if (ci.empty()) return;
+  std::string line;
+  char buf[96];
+  for (const auto& m : summary_metric_names())
+    if (auto it = ci.find(m); it != ci.end()) {
+      std::snprintf(buf, sizeof buf, " %s %.3f-%.3f", m.c_str(), it->second.lo, it->second.hi);
+      line += buf;
+    }
+  std::printf("bench: 95%% CI (bootstrap over the scenes):%s\n", line.c_str());
+}
+
 // One bench run with its console lines; returns the run. A whole run that
 // scored nothing is an error; a shard may be empty (the merge judges).
 BenchRun run_and_print(const BenchOptions& opt, const std::string& shard) {
@@ -66,6 +82,7 @@ BenchRun run_and_print(const BenchOptions& opt, const std::string& shard) {
               to_string(opt.target), summary_line(run.summary).c_str());
   std::printf("bench: wrote %s/metrics.json, metrics.csv%s\n", opt.out_dir.c_str(),
               run.report_path.empty() ? "" : ", report.html");
+  if (shard.empty()) print_intervals(run.scenes);
   if (run.summary.scenes == 0 && shard.empty())
     throw InputError(opt.scenes_dir, "no scene could be run (" + std::to_string(failed) + " failed; reasons in " +
                                          opt.out_dir + "/metrics.json)");

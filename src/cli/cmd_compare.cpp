@@ -1,6 +1,7 @@
 // `pushview compare A B --out DIR`: two bench output directories side by
-// side (src/eval/compare.hpp) in DIR/compare.html. Exit 2 when either has
-// no readable metrics.json.
+// side (src/report/compare.hpp) in DIR/compare.html, and the paired
+// differences with their intervals on the console. Exit 2 when either has no
+// readable metrics.json.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -22,7 +23,9 @@ void register_compare(CLI::App& app) {
   sub->add_option("--out", o->out, "Output directory for compare.html")->required();
   sub->add_flag("--no-plots", o->no_plots, "Skip the VTK charts");
   sub->callback([o] {
-    const std::string path = write_compare(o->a, o->b, o->out, !o->no_plots);
+    const BenchOutput a = read_bench_output(o->a), b = read_bench_output(o->b);
+    const std::string path = write_compare(a, b, o->out, !o->no_plots);
+    std::fputs(compare_text(a, b).c_str(), stdout);
     std::printf("compare: wrote %s\n", path.c_str());
   });
 }

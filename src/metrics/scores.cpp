@@ -11,11 +11,19 @@ namespace pushview {
 using nlohmann::json;
 
 Summary summarize(const std::vector<SceneScore>& scenes) {
+  std::vector<const SceneScore*> all;
+  all.reserve(scenes.size());
+  for (const auto& sc : scenes) all.push_back(&sc);
+  return summarize(all);
+}
+
+Summary summarize(const std::vector<const SceneScore*>& scenes) {
   Summary s;
   double iou = 0, hid = 0, plaus = 0, push = 0, hits = 0, size_err = 0;
   int n_plaus = 0, n_push = 0, n_size = 0;
   long branches = 0, recalled = 0, lines = 0, matched = 0;
-  for (const auto& sc : scenes) {
+  for (const SceneScore* p : scenes) {
+    const SceneScore& sc = *p;
     if (!sc.scored) continue;
     ++s.scenes;
     iou += sc.completion_iou;

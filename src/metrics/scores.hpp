@@ -56,6 +56,8 @@ struct Summary {
 };
 
 Summary summarize(const std::vector<SceneScore>& scenes);
+// The same over scenes held elsewhere (a resample holds a scene many times).
+Summary summarize(const std::vector<const SceneScore*>& scenes);
 // The contract's summary metric names, in the contract's order.
 const std::vector<std::string>& summary_metric_names();
 // True for the metrics where smaller is better (size_mape); the gate and the

@@ -10,6 +10,7 @@
 
 #include "dataset/atomic_write.hpp"
 #include "dataset/json_file.hpp"
+#include "metrics/bootstrap.hpp"
 #include "report/html_util.hpp"
 #include "core/input_error.hpp"
 #include "render/charts.hpp"
@@ -129,26 +130,37 @@ std::string compare_html(const BenchOutput& a, const BenchOutput& b, bool plots)
   std::ostringstream o;
   o << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>PushView compare</title>"
     << html::style_block() << "</head><body><h1>PushView: A vs B</h1><div class=\"muted\">" << escape(label(a, "A"))
-    << "<br>" << escape(label(b, "B")) << "<br>&Delta; = B &minus; A; green: B better, red: B worse.</div>";
+    << "<br>" << escape(label(b, "B")) << "<br>&Delta; = B &minus; A; green: B better, red: B worse. The 95% CI of "
+       "&Delta; is a paired percentile bootstrap over the scenes in both runs (2000 resamples): a difference whose "
+       "interval holds 0 is within what another draw of scenes could give.</div>";
 
   o << "<h2>Summary</h2><div class=\"tables\"><div><table class=\"sortable\"><thead><tr><th>metric</th><th>A</th>"
-       "<th>B</th><th>&Delta;</th></tr></thead><tbody>";
+       "<th>B</th><th>&Delta;</th><th>&Delta; 95% CI (paired)</th><th>beyond the scene spread</th></tr></thead><tbody>";
   auto sv = [](const SummaryValues& s, const std::string& k) {
     auto it = s.find(k);
     return it == s.end() ? std::optional<double>() : it->second;
   };
-  for (const auto& m : summary_metric_names())
+  const auto paired = paired_deltas(a.scenes, b.scenes);
+  for (const auto& m : summary_metric_names()) {
     o << "<tr><td>" << m << "</td>" << val_cell(sv(a.summary, m)) << val_cell(sv(b.summary, m))
-      << delta_cell(sv(a.summary, m), sv(b.summary, m), lower_is_better(m)) << "</tr>";
+      << delta_cell(sv(a.summary, m), sv(b.summary, m), lower_is_better(m));
+    if (auto it = paired.find(m); it != paired.end())
+      o << "<td>" << html::signed_num(it->second.interval.lo) << " &hellip; " << html::signed_num(it->second.interval.hi)
+        << "</td><td>" << (it->second.differs() ? "yes" : "<span class=\"muted\">no</span>") << "</td>";
+    else
+      o << "<td>&ndash;</td><td>&ndash;</td>";
+    o << "</tr>";
+  }
   o << "<tr><td>scenes</td>" << val_cell(sv(a.summary, "scenes"), 0) << val_cell(sv(b.summary, "scenes"), 0)
-    << delta_cell(sv(a.summary, "scenes"), sv(b.summary, "scenes")) << "</tr>";
+    << delta_cell(sv(a.summary, "scenes"), sv(b.summary, "scenes")) << "<td colspan=\"2\" class=\"muted\">"
+    << (paired.empty() ? 0 : paired.begin()->second.pairs) << " scenes in both</td></tr>";
   auto wall = [](const BenchOutput& x) -> std::optional<double> {
     if (x.meta.contains("time_split_s") && x.meta["time_split_s"].contains("wall_total"))
       return x.meta["time_split_s"]["wall_total"].get<double>();
     return std::nullopt;
   };
   o << "<tr><td>bench wall s</td>" << val_cell(wall(a), 1) << val_cell(wall(b), 1) << delta_cell(wall(a), wall(b), true)
-    << "</tr></tbody></table></div>";
+    << "<td></td><td></td></tr></tbody></table></div>";
 
   const auto diffs = config_differences(a.meta.value("config", json::object()), b.meta.value("config", json::object()));
   o << "<div><h3>Config differences</h3>";
@@ -251,14 +263,34 @@ std::string compare_html(const BenchOutput& a, const BenchOutput& b, bool plots)
   return o.str();
 }
 
-std::string write_compare(const std::string& a_dir, const std::string& b_dir, const std::string& out_dir, bool plots) {
-  const BenchOutput a = read_bench_output(a_dir), b = read_bench_output(b_dir);
+std::string compare_text(const BenchOutput& a, const BenchOutput& b) {
+  const auto paired = paired_deltas(a.scenes, b.scenes);
+  std::ostringstream o;
+  char line[160];
+  for (const auto& m : summary_metric_names()) {
+    const auto it = paired.find(m);
+    if (it == paired.end()) continue;
+    const PairedDelta& p = it->second;
+    std::snprintf(line, sizeof line, "  %-18s %+.3f  95%% CI [%+.3f, %+.3f]  %s\n", m.c_str(), p.delta, p.interval.lo,
+                  p.interval.hi, p.differs() ? "beyond the scene spread" : "within the scene spread");
+    o << line;
+  }
+  if (paired.empty()) return "compare: fewer than two scenes scored in both runs; no intervals\n";
+  return "compare: B - A over the " + std::to_string(paired.begin()->second.pairs) +
+         " scenes in both (paired bootstrap, 2000 resamples)\n" + o.str();
+}
+
+std::string write_compare(const BenchOutput& a, const BenchOutput& b, const std::string& out_dir, bool plots) {
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir, "cannot create the output directory: " + ec.message());
   const std::string path = (fs::path(out_dir) / "compare.html").string();
   write_file_atomic(path, compare_html(a, b, plots));
   return path;
+}
+
+std::string write_compare(const std::string& a_dir, const std::string& b_dir, const std::string& out_dir, bool plots) {
+  return write_compare(read_bench_output(a_dir), read_bench_output(b_dir), out_dir, plots);
 }
 
 }  // namespace pushview

@@ -1,8 +1,8 @@
 // `pushview compare A B --out DIR`: two bench output directories side by
 // side in one self-contained compare.html: the contract metrics with
-// deltas (B − A), the same per visible-fraction bin, fruit and lighting,
-// the completion estimators, the config keys that differ, and the scenes
-// that changed most.
+// deltas (B − A) and their paired bootstrap intervals, the same per
+// visible-fraction bin, fruit and lighting, the completion estimators, the
+// config keys that differ, and the scenes that changed most.
 #pragma once
 
 #include <string>
@@ -31,7 +31,12 @@ std::vector<std::string> config_differences(const nlohmann::json& a, const nlohm
 // The page; `plots` true renders the VTK bar charts (calling thread only).
 std::string compare_html(const BenchOutput& a, const BenchOutput& b, bool plots = true);
 
+// The paired differences B − A with their bootstrap intervals
+// (metrics/bootstrap.hpp), one line per metric, for the console.
+std::string compare_text(const BenchOutput& a, const BenchOutput& b);
+
 // Writes out_dir/compare.html atomically and returns its path.
+std::string write_compare(const BenchOutput& a, const BenchOutput& b, const std::string& out_dir, bool plots = true);
 std::string write_compare(const std::string& a_dir, const std::string& b_dir, const std::string& out_dir,
                           bool plots = true);
 

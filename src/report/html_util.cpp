@@ -71,7 +71,7 @@ h1{font-size:24px;margin:20px 0 4px}h2{font-size:19px;margin:28px 0 8px;border-b
 h3{font-size:15px;margin:16px 0 6px}.muted{color:#687083;font-size:13px}
 .headline{display:flex;flex-wrap:wrap;gap:10px;margin:12px 0}
 .kpi{background:#fff;border:1px solid #d9dde5;border-radius:8px;padding:8px 14px;min-width:120px}
-.kpi b{display:block;font-size:22px}.kpi span{font-size:12px;color:#687083}
+.kpi b{display:block;font-size:22px}.kpi span{font-size:12px;color:#687083}.kpi .ci{display:block;font-size:11px}
 table{border-collapse:collapse;background:#fff;font-size:13px;margin:6px 0 12px}
 th,td{border:1px solid #d9dde5;padding:4px 8px;text-align:right}th{background:#eef1f5;cursor:pointer;user-select:none}
 td:first-child,th:first-child{text-align:left}th.sorted-asc:after{content:" \25B2"}th.sorted-desc:after{content:" \25BC"}

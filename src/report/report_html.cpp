@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "metrics/bootstrap.hpp"
 #include "report/html_util.hpp"
 
 namespace pushview {
@@ -38,19 +39,24 @@ void summary_table(std::ostream& o, const std::string& title, const std::string&
   o << "</tbody></table></div>";
 }
 
-void headline(std::ostream& o, const Summary& s, int failed) {
-  auto kpi = [&](const char* label, const std::optional<double>& v) {
-    o << "<div class=\"kpi\"><b>" << num(v) << "</b><span>" << label << "</span></div>";
+// The summary figures, each with its bootstrap interval over the scenes
+// (metrics/bootstrap.hpp): how far it would move on another draw of scenes.
+void headline(std::ostream& o, const Summary& s, const std::map<std::string, Interval>& ci, int failed) {
+  auto kpi = [&](const char* label, const std::string& metric) {
+    o << "<div class=\"kpi\"><b>" << num(summary_value(s, metric)) << "</b><span>" << label << "</span>";
+    if (auto it = ci.find(metric); it != ci.end())
+      o << "<span class=\"ci\">95% CI " << num(it->second.lo) << "&ndash;" << num(it->second.hi) << "</span>";
+    o << "</div>";
   };
   o << "<div class=\"headline\">";
-  kpi("completion IoU", s.completion_iou);
-  kpi("hidden IoU", s.hidden_iou);
-  kpi("line recall", s.line_recall);
-  kpi("line precision", s.line_precision);
-  kpi("push plausibility", s.push_plausibility);
-  kpi("target hit rate", s.target_hit_rate);
-  kpi("size MAPE (lower is better)", s.size_mape);
-  kpi("push outcome (&Delta; visible)", s.push_outcome);
+  kpi("completion IoU", "completion_iou");
+  kpi("hidden IoU", "hidden_iou");
+  kpi("line recall", "line_recall");
+  kpi("line precision", "line_precision");
+  kpi("push plausibility", "push_plausibility");
+  kpi("target hit rate", "target_hit_rate");
+  kpi("size MAPE (lower is better)", "size_mape");
+  kpi("push outcome (&Delta; visible)", "push_outcome");
   o << "<div class=\"kpi\"><b>" << s.scenes << "</b><span>scenes scored</span></div>";
   o << "<div class=\"kpi\"><b class=\"" << (failed ? "bad" : "good") << "\">" << failed
     << "</b><span>scenes failed</span></div></div>";
@@ -190,10 +196,11 @@ void write_report_html(std::ostream& o, const ReportInput& in, const std::vector
   if (in.meta.contains("time_split_s"))
     o << " &middot; bench wall " << num(in.meta["time_split_s"].value("wall_total", 0.0), 1) << " s";
   o << "</div>";
-  headline(o, sum, failed);
+  headline(o, sum, summary_intervals(scenes), failed);
   o << "<p class=\"muted\">Definitions: docs/format.md. Line recall and precision are pooled over scenes; the "
        "others are means over the scenes they apply to (push plausibility: target occluded by a branch; push "
-       "outcome: scenes with a push model). Click a table header to sort.</p>";
+       "outcome: scenes with a push model). 95% CI: percentile bootstrap over the scenes (2000 resamples). "
+       "Click a table header to sort.</p>";
 
   o << "<h2 id=\"tables\">Scores by group</h2><div class=\"tables\">";
   summary_table(o, "fruit", "fruit", group_summaries(scenes, GroupBy::Fruit));

@@ -84,6 +84,12 @@ TEST_CASE("bench runs every scene, records failures and writes the outputs", "[b
     CHECK(sum.contains(k));
   CHECK(sum["scenes"] == 2);
   CHECK(sum["push_outcome"].is_null());
+  // Each summary figure with a value has its bootstrap interval around it.
+  const auto& ci = j.at("summary_ci95");
+  CHECK_FALSE(ci.contains("push_outcome"));
+  REQUIRE(ci.contains("completion_iou"));
+  CHECK(ci["completion_iou"][0].get<double>() <= sum["completion_iou"].get<double>() + 5e-4);
+  CHECK(ci["completion_iou"][1].get<double>() >= sum["completion_iou"].get<double>() - 5e-4);
   CHECK(j["scenes_failed"] == 1);
   CHECK(j["per_scene"].size() == 3);
   CHECK(j["estimators"].size() == 2);
@@ -101,6 +107,7 @@ TEST_CASE("bench runs every scene, records failures and writes the outputs", "[b
   CHECK(html.find("<h2 id=\"failures\">") != std::string::npos);
   CHECK(html.find("c_broken") != std::string::npos);
   CHECK(html.find("side by side") != std::string::npos);
+  CHECK(html.find("<span class=\"ci\">95% CI ") != std::string::npos);  // the headline's bootstrap intervals
   CHECK(html.find("data:image/jpeg;base64,") != std::string::npos);
   CHECK(html.find("src=\"http") == std::string::npos);
   CHECK(html.find("href=\"http") == std::string::npos);

@@ -113,6 +113,32 @@ TEST_CASE("compare two bench outputs", "[compare]") {
   CHECK_THROWS_AS(read_bench_output((root / "missing").string()), InputError);
 }
 
+// The paired intervals on the page and the console: a gain on every scene is
+// beyond the scene spread, an unchanged metric is not.
+TEST_CASE("compare gives each delta its paired bootstrap interval", "[compare]") {
+  const fs::path root = fs::temp_directory_path() / "pushview_test_compare_ci";
+  fs::remove_all(root);
+  std::vector<SceneScore> va, vb;
+  for (int i = 0; i < 12; ++i) {
+    const std::string id = "s" + std::to_string(i);
+    va.push_back(score(id, 0.5, 0.4 + 0.03 * i, 2, 1, "sunny"));
+    vb.push_back(score(id, 0.5, 0.5 + 0.03 * i, 2, 1, "sunny"));  // +0.1 on every scene
+  }
+  write_output(root / "a", va, 25);
+  write_output(root / "b", vb, 25);
+  const BenchOutput a = read_bench_output((root / "a").string()), b = read_bench_output((root / "b").string());
+  const std::string page = compare_html(a, b, false);
+  CHECK(page.find("95% CI (paired)") != std::string::npos);
+  CHECK(page.find("+0.100 &hellip; +0.100") != std::string::npos);
+  const std::string text = compare_text(a, b);
+  CHECK(text.find("over the 12 scenes in both") != std::string::npos);
+  CHECK(text.find("completion_iou     +0.100  95% CI [+0.100, +0.100]  beyond the scene spread") != std::string::npos);
+  CHECK(text.find("line_recall        +0.000  95% CI [+0.000, +0.000]  within the scene spread") != std::string::npos);
+  // One scene only in common: no intervals, said in words.
+  const BenchOutput one{a.dir, a.meta, a.summary, {a.scenes[0]}};
+  CHECK(compare_text(one, b).find("fewer than two scenes") != std::string::npos);
+}
+
 // A metrics.json row written by another tool may carry any JSON type in any
 // field (docs/format.md, "metrics.json"); scene_from_json keeps the default
 // for a mistyped field instead of throwing json::type_error, and clamps
