@@ -39,6 +39,8 @@ add_test(NAME "cli: pushview run bad inputs"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_run_bad_input.sh $<TARGET_FILE:pushview>)
 add_test(NAME "cli: pushview synth bad options and seeds files"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_synth_bad_input.sh $<TARGET_FILE:pushview>)
+add_test(NAME "cli: pushview crop cuts windows around the targets, bad input refused"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_crop.sh $<TARGET_FILE:pushview> ${PROJECT_SOURCE_DIR})
 add_test(NAME "cli: pushview run on a raw frame and a scene"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_run_ok.sh $<TARGET_FILE:pushview>)
 

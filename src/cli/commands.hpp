@@ -12,6 +12,7 @@ void register_config(CLI::App& app);       // cmd_config.cpp
 void register_synth(CLI::App& app);        // cmd_synth.cpp
 void register_push_sim(CLI::App& app);     // cmd_push_sim.cpp
 void register_validate(CLI::App& app);     // cmd_validate.cpp
+void register_crop(CLI::App& app);         // cmd_crop.cpp
 void register_bench(CLI::App& app);        // cmd_bench.cpp
 void register_merge(CLI::App& app);        // cmd_merge.cpp
 void register_render(CLI::App& app);       // cmd_render.cpp

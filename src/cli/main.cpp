@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   c::register_synth(app);
   c::register_push_sim(app);
   c::register_validate(app);
+  c::register_crop(app);
   c::register_bench(app);
   c::register_merge(app);
   c::register_render(app);
