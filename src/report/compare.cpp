@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -105,6 +106,14 @@ void group_table(std::ostringstream& o, const BenchOutput& a, const BenchOutput&
   o << "</tbody></table>";
 }
 
+// An interval end: three decimals, or two significant digits when three
+// would show a nonzero end as 0 (the verdict beside it must be readable).
+std::string bound_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, x != 0.0 && std::abs(x) < 5e-4 ? "%+.1e" : "%+.3f", x);
+  return buf;
+}
+
 std::string img_png(const std::string& png) {
   return png.empty() ? "" : "<img src=\"" + html::data_uri(png, "image/png") + "\" alt=\"chart\">";
 }
@@ -145,7 +154,7 @@ std::string compare_html(const BenchOutput& a, const BenchOutput& b, bool plots)
     o << "<tr><td>" << m << "</td>" << val_cell(sv(a.summary, m)) << val_cell(sv(b.summary, m))
       << delta_cell(sv(a.summary, m), sv(b.summary, m), lower_is_better(m));
     if (auto it = paired.find(m); it != paired.end())
-      o << "<td>" << html::signed_num(it->second.interval.lo) << " &hellip; " << html::signed_num(it->second.interval.hi)
+      o << "<td>" << bound_text(it->second.interval.lo) << " &hellip; " << bound_text(it->second.interval.hi)
         << "</td><td>" << (it->second.differs() ? "yes" : "<span class=\"muted\">no</span>") << "</td>";
     else
       o << "<td>&ndash;</td><td>&ndash;</td>";
@@ -271,8 +280,9 @@ std::string compare_text(const BenchOutput& a, const BenchOutput& b) {
     const auto it = paired.find(m);
     if (it == paired.end()) continue;
     const PairedDelta& p = it->second;
-    std::snprintf(line, sizeof line, "  %-18s %+.3f  95%% CI [%+.3f, %+.3f]  %s\n", m.c_str(), p.delta, p.interval.lo,
-                  p.interval.hi, p.differs() ? "beyond the scene spread" : "within the scene spread");
+    std::snprintf(line, sizeof line, "  %-18s %+.3f  95%% CI [%s, %s]  %s\n", m.c_str(), p.delta,
+                  bound_text(p.interval.lo).c_str(), bound_text(p.interval.hi).c_str(),
+                  p.differs() ? "beyond the scene spread" : "within the scene spread");
     o << line;
   }
   if (paired.empty()) return "compare: fewer than two scenes scored in both runs; no intervals\n";

@@ -134,6 +134,12 @@ TEST_CASE("compare gives each delta its paired bootstrap interval", "[compare]")
   CHECK(text.find("over the 12 scenes in both") != std::string::npos);
   CHECK(text.find("completion_iou     +0.100  95% CI [+0.100, +0.100]  beyond the scene spread") != std::string::npos);
   CHECK(text.find("line_recall        +0.000  95% CI [+0.000, +0.000]  within the scene spread") != std::string::npos);
+  // An interval end that three decimals would show as 0 keeps its sign.
+  auto tiny = vb;
+  for (auto& sc : tiny) sc.hidden_iou = sc.completion_iou / 2 + 2e-4;
+  write_output(root / "c", tiny, 25);
+  const std::string t2 = compare_text(b, read_bench_output((root / "c").string()));
+  CHECK(t2.find("hidden_iou         +0.000  95% CI [+2.0e-04, +2.0e-04]  beyond the scene spread") != std::string::npos);
   // One scene only in common: no intervals, said in words.
   const BenchOutput one{a.dir, a.meta, a.summary, {a.scenes[0]}};
   CHECK(compare_text(one, b).find("fewer than two scenes") != std::string::npos);
