@@ -1,12 +1,13 @@
-// `pushview crop --scenes IN --out OUT --size WxH`: each scene of a dataset
-// cut to a window around its target (src/dataset/scene_crop.hpp), written
-// as a dataset of its own. A scene that cannot be read or cut is reported
+// `pushview crop --scenes IN --out OUT --size WxH [--around target|each]`:
+// each scene of a dataset cut to a window around its target, or around each
+// fruit (src/dataset/scene_crop.hpp), written as a dataset of its own. A scene that cannot be read or cut is reported
 // on one line and skipped; exit 1 when any was, 2 for an unusable IN, OUT
 // or --size (from main).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/commands.hpp"
 #include "core/input_error.hpp"
@@ -43,33 +44,50 @@ void parse_size(const std::string& text, int* width, int* height) {
 
 void register_crop(CLI::App& app) {
   struct Opts {
-    std::string scenes, out, size = "240";
+    std::string scenes, out, size = "240", around = "target";
+    int min_visible_px = 200;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("crop", "Cut each scene of a dataset to a window around its target fruit");
   sub->add_option("--scenes", o->scenes, "Dataset (directory of scene directories)")->required();
   sub->add_option("--out", o->out, "Output dataset directory (not the input)")->required();
   sub->add_option("--size", o->size, "Window in pixels: N (N x N) or WxH")->capture_default_str();
+  sub->add_option("--around", o->around,
+                  "target: one window per scene, around its target; each: one per fruit with at least "
+                  "--min-visible-px visible pixels, that fruit the window's target (id <scene>_f<fruit id>)")
+      ->capture_default_str();
+  sub->add_option("--min-visible-px", o->min_visible_px, "With --around each: the fruits worth a window")
+      ->capture_default_str();
   sub->callback([o] {
     int width = 0, height = 0;
     parse_size(o->size, &width, &height);
+    if (o->around != "target" && o->around != "each")
+      throw InputError("--around", "'" + o->around + "' is neither target nor each");
+    if (o->min_visible_px < 1) throw InputError("--min-visible-px", "must be at least 1");
     std::error_code ec;
     if (std::filesystem::exists(o->out, ec) && std::filesystem::equivalent(o->scenes, o->out, ec))
       throw InputError(o->out, "the output is the input dataset; crops would overwrite the scenes");
     const auto dirs = list_scene_dirs(o->scenes);
-    int written = 0, failed = 0;
+    const bool each = o->around == "each";
+    int written = 0, failed = 0, scenes_cut = 0;
     for (const auto& dir : dirs) {
       try {
-        const Scene crop = crop_around_target(load_scene(dir, true), width, height);
-        save_scene(crop, (std::filesystem::path(o->out) / crop.id).string());
-        ++written;
+        const Scene scene = load_scene(dir, true);
+        std::vector<Scene> crops;
+        if (each)
+          for (size_t i : fruits_to_crop(scene, o->min_visible_px)) crops.push_back(crop_around_fruit(scene, i, width, height));
+        else
+          crops.push_back(crop_around_target(scene, width, height));
+        for (const Scene& crop : crops) save_scene(crop, (std::filesystem::path(o->out) / crop.id).string());
+        written += static_cast<int>(crops.size());
+        ++scenes_cut;
       } catch (const InputError& e) {
         std::fprintf(stderr, "crop: skipped: %s\n", e.what());
         ++failed;
       }
     }
-    std::printf("crop: %d of %zu scenes cut to %dx%d around their target into %s\n", written, dirs.size(), width,
-                height, o->out.c_str());
+    std::printf("crop: %d of %zu scenes cut to %dx%d around %s: %d windows into %s\n", scenes_cut, dirs.size(), width,
+                height, each ? "each fruit" : "their target", written, o->out.c_str());
     std::fflush(stdout);
     if (failed > 0) throw CLI::RuntimeError(1);
   });

@@ -41,6 +41,22 @@ check2 size_tail "not a size" --scenes "$T/in" --out "$T/out2" --size 120x
 check2 size_tiny "at least 16" --scenes "$T/in" --out "$T/out2" --size 8
 check2 same_dir "would overwrite" --scenes "$T/in" --out "$T/in"
 check2 no_dataset "not a directory" --scenes "$T/missing" --out "$T/out2"
+check2 around_word "neither target nor each" --scenes "$T/in" --out "$T/out2" --around all
+check2 min_visible "at least 1" --scenes "$T/in" --out "$T/out2" --around each --min-visible-px 0
+
+# One window per fruit: each its own target, ids <scene>_f<fruit id>, valid scenes.
+"$PV" crop --scenes "$T/in" --out "$T/each" --size 160 --around each >"$T/stdout" 2>/dev/null; rc=$?
+n=$(sed -n 's/.*: \([0-9]*\) windows into.*/\1/p' "$T/stdout")
+dirs=$(ls "$T/each" | wc -l)
+[ "$rc" -eq 1 ] && [ -n "$n" ] && [ "$n" -gt 2 ] && [ "$n" -eq "$dirs" ] && say "ok   --around each: $n windows from 2 scenes" \
+  || { say "FAIL --around each: exit $rc, '$n' windows, $dirs directories"; cat "$T/stdout"; }
+bad=0
+for d in "$T/each"/*/; do
+  id=$(basename "$d"); t=$(jq '[.fruits[]|select(.target)]|length' "$d/scene.json"); tid=$(jq '.fruits[]|select(.target)|.id' "$d/scene.json")
+  [ "$t" = 1 ] && [[ "$id" == *_f"$tid" ]] || { say "FAIL $id: $t targets, target id $tid"; bad=1; }
+done
+[ "$bad" -eq 0 ] && say "ok   --around each: one target per window, named by it"
+"$PV" validate "$T/each" > "$T/val" 2>&1 && say "ok   --around each: valid scenes" || { say "FAIL validate each:"; tail -3 "$T/val"; }
 
 rm -rf "$T/out3"
 "$PV" crop --scenes "$T/in" --out "$T/out3" --size 2000 >/dev/null 2>"$T/err"; rc=$?

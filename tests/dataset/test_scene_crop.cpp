@@ -160,3 +160,52 @@ TEST_CASE("crop: a window larger than the frame, a tiny one, no target or no ima
   no_images.bgr.release();
   CHECK(message(no_images, 100, 100).find("not loaded") != std::string::npos);
 }
+
+TEST_CASE("crop around each fruit: that fruit is the target, occluding branches estimated for it", "[crop]") {
+  Scene s = frame();
+  // Fruit 4 at (300, 330), z 0.9, its upper half hidden; three branches at
+  // z 0.7 or 1.2 across its upper (hidden) or lower (visible) half.
+  s.fruits.push_back(disc_fruit(4, false, backproject(s.camera, 300, 330, 0.9), s.camera, 0.5));
+  auto branch = [&](int id, double v, double z) {
+    SceneBranch b;
+    b.id = id;
+    b.p0_m = backproject(s.camera, 250, v, z);
+    b.p1_m = backproject(s.camera, 350, v, z);
+    b.radius_m = 0.01;
+    b.visible_px = 300;
+    b.occludes_target = false;
+    return b;
+  };
+  s.branches = {branch(1, 318, 0.7), branch(2, 318, 1.2), branch(3, 345, 0.7), frame().branches[0]};
+  const Scene c = crop_around_fruit(s, 3, 120, 100);
+  CHECK(c.id == "tree_01_f4");
+  REQUIRE(c.target());
+  CHECK(c.target()->id == 4);
+  int targets = 0;
+  for (const auto& f : c.fruits) targets += f.target ? 1 : 0;
+  CHECK(targets == 1);
+  const Eigen::Vector2d t = project_px(c.camera, c.target()->center_m);
+  CHECK(std::abs(t.x() - 59.5) <= 0.5);
+  REQUIRE(c.branches.size() == 4);
+  CHECK(c.branches[0].occludes_target);        // in front, over the hidden half
+  CHECK_FALSE(c.branches[1].occludes_target);  // behind the fruit
+  CHECK_FALSE(c.branches[2].occludes_target);  // over the visible half
+  CHECK_FALSE(c.branches[3].occludes_target);  // the scene target's occluder, far from fruit 4
+  CHECK((*c.source)["crop"]["fruit"] == 4);
+  CHECK((*c.source)["crop"]["occludes_target"] == "estimated");
+  // Around the scene's own target the flags are the scene's, the id its own.
+  const Scene own = crop_around_fruit(s, 0, 120, 100);
+  CHECK(own.id == "tree_01_f1");
+  CHECK(crop_around_target(s, 120, 100).id == "tree_01");
+  CHECK_FALSE(own.source->at("crop").contains("occludes_target"));
+  CHECK_THROWS_AS(crop_around_fruit(s, 9, 120, 100), InputError);
+}
+
+TEST_CASE("crop: the fruits worth a window of their own", "[crop]") {
+  Scene s = frame();
+  const int visible1 = cv::countNonZero(s.fruits[0].mask_visible);
+  CHECK(fruits_to_crop(s, 1) == std::vector<size_t>{0, 1, 2});
+  s.fruits[1].mask_visible.setTo(0);
+  CHECK(fruits_to_crop(s, 1) == std::vector<size_t>{0, 2});
+  CHECK(fruits_to_crop(s, visible1 + 1000000).empty());
+}
