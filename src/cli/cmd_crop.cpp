@@ -1,8 +1,9 @@
 // `pushview crop --scenes IN --out OUT --size WxH [--around target|each]`:
 // each scene of a dataset cut to a window around its target, or around each
-// fruit (src/dataset/scene_crop.hpp), written as a dataset of its own. A scene that cannot be read or cut is reported
-// on one line and skipped; exit 1 when any was, 2 for an unusable IN, OUT
-// or --size (from main).
+// fruit (src/dataset/scene_crop.hpp), written as a dataset of its own. A
+// scene that cannot be read or cut is reported on one line and skipped;
+// exit 1 when any was, 2 for an unusable IN or OUT, or a bad --size,
+// --around or --min-visible-px (from main).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -48,7 +49,7 @@ void register_crop(CLI::App& app) {
     int min_visible_px = 200;
   };
   auto o = std::make_shared<Opts>();
-  auto* sub = app.add_subcommand("crop", "Cut each scene of a dataset to a window around its target fruit");
+  auto* sub = app.add_subcommand("crop", "Cut each scene of a dataset to a window around its target (or each fruit)");
   sub->add_option("--scenes", o->scenes, "Dataset (directory of scene directories)")->required();
   sub->add_option("--out", o->out, "Output dataset directory (not the input)")->required();
   sub->add_option("--size", o->size, "Window in pixels: N (N x N) or WxH")->capture_default_str();
@@ -74,10 +75,10 @@ void register_crop(CLI::App& app) {
       try {
         const Scene scene = load_scene(dir, true);
         std::vector<Scene> crops;
+        if (!each) crops.push_back(crop_around_target(scene, width, height));
         if (each)
-          for (size_t i : fruits_to_crop(scene, o->min_visible_px)) crops.push_back(crop_around_fruit(scene, i, width, height));
-        else
-          crops.push_back(crop_around_target(scene, width, height));
+          for (size_t i : fruits_to_crop(scene, o->min_visible_px))
+            crops.push_back(crop_around_fruit(scene, i, width, height));
         for (const Scene& crop : crops) save_scene(crop, (std::filesystem::path(o->out) / crop.id).string());
         written += static_cast<int>(crops.size());
         ++scenes_cut;

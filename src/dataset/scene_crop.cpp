@@ -67,7 +67,8 @@ std::vector<size_t> fruits_to_crop(const Scene& s, int min_visible_px) {
 
 Scene crop_around_target(const Scene& s, int width, int height) {
   const SceneFruit* target = s.target();
-  if (!target) throw InputError((std::filesystem::path(s.dir) / "scene.json").string(), "no target fruit to crop around");
+  if (!target)
+    throw InputError((std::filesystem::path(s.dir) / "scene.json").string(), "no target fruit to crop around");
   Scene o = crop_around_fruit(s, static_cast<size_t>(target - s.fruits.data()), width, height);
   o.id = s.id;
   return o;
@@ -77,8 +78,9 @@ Scene crop_around_fruit(const Scene& s, size_t index, int width, int height) {
   const std::string origin = (std::filesystem::path(s.dir) / "scene.json").string();
   if (index >= s.fruits.size()) throw InputError(origin, "no fruit " + std::to_string(index) + " to crop around");
   const SceneFruit* target = &s.fruits[index];
-  if (s.bgr.empty() || s.depth_raw.empty() || target->mask_full.empty())
-    throw InputError(origin, "the scene's images are not loaded");
+  bool loaded = !s.bgr.empty() && !s.depth_raw.empty();
+  for (const auto& f : s.fruits) loaded = loaded && !f.mask_full.empty() && !f.mask_visible.empty();
+  if (!loaded) throw InputError(origin, "the scene's images are not loaded");
   if (width < kMinImageSidePx || height < kMinImageSidePx || width > s.camera.width || height > s.camera.height)
     throw InputError(origin, "a " + std::to_string(width) + "x" + std::to_string(height) + " crop does not fit the " +
                                  std::to_string(s.camera.width) + "x" + std::to_string(s.camera.height) +

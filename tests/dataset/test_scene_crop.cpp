@@ -159,6 +159,9 @@ TEST_CASE("crop: a window larger than the frame, a tiny one, no target or no ima
   Scene no_images = s;
   no_images.bgr.release();
   CHECK(message(no_images, 100, 100).find("not loaded") != std::string::npos);
+  Scene no_mask = s;  // a neighbour's mask missing: refused, not an OpenCV assertion
+  no_mask.fruits[2].mask_visible.release();
+  CHECK(message(no_mask, 100, 100).find("not loaded") != std::string::npos);
 }
 
 TEST_CASE("crop around each fruit: that fruit is the target, occluding branches estimated for it", "[crop]") {
