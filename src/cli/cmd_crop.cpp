@@ -75,10 +75,12 @@ void register_crop(CLI::App& app) {
       try {
         const Scene scene = load_scene(dir, true);
         std::vector<Scene> crops;
-        if (!each) crops.push_back(crop_around_target(scene, width, height));
-        if (each)
+        if (each) {
           for (size_t i : fruits_to_crop(scene, o->min_visible_px))
             crops.push_back(crop_around_fruit(scene, i, width, height));
+        } else {
+          crops.push_back(crop_around_target(scene, width, height));
+        }
         for (const Scene& crop : crops) save_scene(crop, (std::filesystem::path(o->out) / crop.id).string());
         written += static_cast<int>(crops.size());
         ++scenes_cut;

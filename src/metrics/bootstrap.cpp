@@ -84,9 +84,7 @@ std::map<std::string, PairedDelta> paired_deltas(const std::vector<SceneScore>& 
     if (auto it = b_by_id.find(s->id); it != b_by_id.end()) pa.push_back(s), pb.push_back(it->second);
   std::map<std::string, PairedDelta> out;
   if (pa.size() < 2) return out;
-  std::vector<size_t> all(pa.size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-  const Summary sa = summarize(gather(pa, all)), sb = summarize(gather(pb, all));
+  const Summary sa = summarize(pa), sb = summarize(pb);
   std::map<std::string, std::vector<double>> draws;
   for_each_resample(pa.size(), cfg, [&](const std::vector<size_t>& idx) {
     const Summary ra = summarize(gather(pa, idx)), rb = summarize(gather(pb, idx));

@@ -265,6 +265,12 @@ cv::Mat disc_part(const cv::Mat& mask, const cv::Mat& depth_m, const cv::Point2d
   return out;
 }
 
+// A fruit without a depth reading (fruit.depthless_fallback) is taken to be
+// the profile's typical diameter across the larger side of its box.
+double depth_from_size(const FruitProfile& p, double f, int side_px, const FruitSegmentationConfig& cfg) {
+  return std::clamp(p.diameter_m * f / side_px, cfg.min_depth_m, cfg.max_depth_m);
+}
+
 // The smallest blob that can be a fruit at depth z: the floor or a share of
 // the expected disc, whichever is larger.
 double min_blob_area(const FruitProfile& p, double fx, double z, const FruitSegmentationConfig& cfg) {
@@ -365,7 +371,7 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
       z_piece = median_of(zs);
     } else if (cfg.depthless_pass && !green && zs.empty()) {
       // No reading at all: at the depth its size gives, as a whole fruit.
-      z_piece = std::clamp(prof.diameter_m * f_small / std::max(bb.width, bb.height), cfg.min_depth_m, cfg.max_depth_m);
+      z_piece = depth_from_size(prof, f_small, std::max(bb.width, bb.height), cfg);
       depthless = true;
     } else {
       continue;  // colour without depth: not a reachable fruit
@@ -484,8 +490,7 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
   if (blob.area_px < cfg.min_blob_area_px) return blob;
   measure_blob(blob, box, depth_m, cfg);
   if (cand.depthless && blob.depth_median_m <= 0)  // no reading: the depth its size gives
-    blob.depth_median_m = std::clamp(cand.profile->diameter_m * fx / std::max(blob.bbox.width, blob.bbox.height),
-                                     cfg.min_depth_m, cfg.max_depth_m);
+    blob.depth_median_m = depth_from_size(*cand.profile, fx, std::max(blob.bbox.width, blob.bbox.height), cfg);
   return blob;
 }
 

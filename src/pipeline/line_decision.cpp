@@ -21,13 +21,13 @@ int hidden_pixels_crossed(const std::vector<Segment3D>& lines, const FruitEstima
   if (fruit.mask_full.empty() || fruit.mask_visible.size() != fruit.mask_full.size()) return 0;
   const cv::Rect image(0, 0, fruit.mask_full.cols, fruit.mask_full.rows);
   const double z_c = fruit.center_m.z();
+  // One sample per pixel, at most a few image diagonals' worth (a line
+  // nearly through the camera centre projects far beyond the image).
+  const double cap = 4.0 * (fruit.mask_full.cols + fruit.mask_full.rows);
   int best = 0;
   for (const Segment3D& s : lines) {
     if (s.p0_m.z() <= 0 || s.p1_m.z() <= 0) continue;
     const double len_px = (project_px(K, s.p1_m) - project_px(K, s.p0_m)).norm();
-    // One sample per pixel, at most a few image diagonals' worth (a line
-    // nearly through the camera centre projects far beyond the image).
-    const double cap = 4.0 * (fruit.mask_full.cols + fruit.mask_full.rows);
     const int n = std::max(2, static_cast<int>(std::ceil(std::min(len_px, cap))) + 1);
     int hidden = 0, visible = 0;
     cv::Point last(-1, -1);
