@@ -58,6 +58,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("apple", c.apple); f("lemon", c.lemon); f("orange", c.orange);
   f("apple_green", c.apple_green); f("lemon_green", c.lemon_green); f("orange_green", c.orange_green);
   f("green_cultivars", c.green_cultivars);
+  f("apple_yellow", c.apple_yellow); f("yellow_cultivars", c.yellow_cultivars);
   f("valley_fraction", c.valley_fraction); f("adaptive_sat_fraction", c.adaptive_sat_fraction);
   f("otsu_min_mode_gap", c.otsu_min_mode_gap); f("otsu_min_upper_share", c.otsu_min_upper_share);
   f("min_blob_area_px", c.min_blob_area_px); f("min_blob_disc_fraction", c.min_blob_disc_fraction);
@@ -144,6 +145,7 @@ template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("centre_weight", c.centre_weight);
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("border_weight", c.border_weight);
   f("centre_window_share", c.centre_window_share); f("centre_sphere", c.centre_sphere);
+  f("centre_depthless", c.centre_depthless);
 }
 template <class F> void visit(LineSupportConfig& c, F&& f) {
   f("enabled", c.enabled); f("sample_step_m", c.sample_step_m); f("offset_near_m", c.offset_near_m);

@@ -105,6 +105,15 @@ inline FruitProfile default_orange_profile() {
   p.min_diameter_m = 0.055, p.max_diameter_m = 0.110;  // mandarins to navels
   return p;
 }
+// Golden and yellow apple cultivars: between the red and the green windows
+// (hue 11-22 in sun, down to 10 under dusk light) and across the lemon's;
+// a ripe colour of its own, its band from the histogram like the red one's.
+inline FruitProfile default_apple_yellow_profile() {
+  FruitProfile p = default_apple_profile();
+  p.hue_lo = 11, p.hue_hi = 34, p.max_hue_half_width = 9, p.hue_slack = 1;
+  p.sat_min = 75;
+  return p;
+}
 // Green and yellow cultivars and unripe fruit: a hue window shared with
 // leaves, so candidates of these profiles must also show a fruit's shape
 // in the depth (fruit_shape.hpp).
@@ -198,6 +207,11 @@ struct FruitSegmentationConfig {
   FruitProfile lemon_green = default_green_profile(0.065, 0.045, 0.090);
   FruitProfile orange_green = default_green_profile(0.075, 0.055, 0.110);
   bool green_cultivars = true;      // false: ripe colours only (the paper's single HSV window)
+  // With the apple type requested, its yellow window is searched too
+  // (golden cultivars); without a type the lemon and orange windows cover
+  // those hues. false: red and green apples only.
+  FruitProfile apple_yellow = default_apple_yellow_profile();
+  bool yellow_cultivars = true;
   double valley_fraction = 0.15;    // histogram level that ends the fruit's hue band
   double adaptive_sat_fraction = 0.45;  // S threshold = max(sat_min, this * S median of hue band)
   // Otsu's split of the in-band saturations is used only when the two modes
@@ -523,6 +537,10 @@ struct TargetChoiceConfig {
   // And the depth sphere of fruit.request_sphere at the image centre joins
   // them when no candidate holds the centre pixel.
   bool centre_sphere = true;
+  // And, before it, a ripe-coloured blob of the central window without any
+  // depth reading that holds the centre pixel (a fruit nearer than the
+  // sensor's minimum range), when no candidate holds it.
+  bool centre_depthless = true;
 };
 
 struct PipelineConfig {

@@ -30,6 +30,7 @@ struct Sphere {
 
 struct Search {
   std::vector<FruitType> types;
+  bool type_requested = false;  // an apple's yellow window counts (ripe_profiles)
   double r_lo = 0, r_hi = 0;  // plausible radii, widened by 10 %
 };
 
@@ -37,6 +38,7 @@ Search search_for(const FruitSegmentationConfig& cfg, std::optional<FruitType> t
   Search s;
   s.types = type ? std::vector<FruitType>{*type}
                  : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
+  s.type_requested = type.has_value();
   const auto [d_lo, d_hi] = plausible_diameters(cfg, type);
   s.r_lo = 0.45 * d_lo, s.r_hi = 0.55 * d_hi;
   return s;
@@ -46,9 +48,13 @@ Search search_for(const FruitSegmentationConfig& cfg, std::optional<FruitType> t
 // found nothing, so any pixel a fruit of these types could show counts.
 HueBand window_of(const FruitProfile& p) { return {p.hue_lo, p.hue_hi, p.sat_min, p.val_min}; }
 
-cv::Mat colour_windows(const cv::Mat& hsv, const FruitSegmentationConfig& cfg, const std::vector<FruitType>& types) {
+cv::Mat colour_windows(const cv::Mat& hsv, const FruitSegmentationConfig& cfg, const std::vector<FruitType>& types,
+                       bool type_requested) {
   cv::Mat m = cv::Mat::zeros(hsv.size(), CV_8UC1);
-  for (FruitType t : types) m |= band_mask(hsv, window_of(profile_for(cfg, t))) | band_mask(hsv, window_of(green_profile_for(cfg, t)));
+  for (FruitType t : types) {
+    for (const FruitProfile* p : ripe_profiles(cfg, t, type_requested)) m |= band_mask(hsv, window_of(*p));
+    m |= band_mask(hsv, window_of(green_profile_for(cfg, t)));
+  }
   return m;
 }
 
@@ -65,7 +71,7 @@ class SphereSearch {
     cv::Mat in_range = (depth_m(win) > cfg.min_depth_m) & (depth_m(win) < cfg.max_depth_m);
     in_range.copyTo(valid_(win));
     colour_ = cv::Mat::zeros(hsv.size(), CV_8UC1);
-    cv::Mat coloured = colour_windows(hsv(win), cfg, search.types) & in_range;
+    cv::Mat coloured = colour_windows(hsv(win), cfg, search.types, search.type_requested) & in_range;
     coloured.copyTo(colour_(win));
   }
 
@@ -336,7 +342,7 @@ FruitType type_by_colour(const cv::Mat& hsv, const cv::Mat& mask, const FruitSeg
   FruitType best = types.front();
   int best_count = -1;
   for (FruitType t : types) {
-    const int count = cv::countNonZero(colour_windows(hsv, cfg, {t}) & mask);
+    const int count = cv::countNonZero(colour_windows(hsv, cfg, {t}, false) & mask);
     if (count > best_count) best = t, best_count = count;
   }
   return best;

@@ -529,13 +529,22 @@ std::vector<FruitBlob> split_cluster(const FruitBlob& cluster, const cv::Rect& b
 // only when its depth is clearly no fruit (flat, concave or too large).
 bool shape_accepts(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics& K, const Candidate& c,
                    const FruitSegmentationConfig& cfg) {
-  if (!c.green && !cfg.shape.reject_non_spheres) return true;
+  // The yellow window holds bark and dry leaves too: the depth must not say
+  // flat, concave or larger than a fruit.
+  const bool yellow = c.profile == &cfg.apple_yellow;
+  if (!c.green && !cfg.shape.reject_non_spheres && !yellow) return true;
   const ShapeEvidence ev = fruit_shape_evidence(b.mask, depth_m, b.bbox, K, b.depth_median_m, *c.profile, cfg.shape);
   if (c.green) return ev.judged && ev.sphere && ev.solidity >= cfg.shape.min_solidity;
   return !ev.judged || !ev.not_round;
 }
 
 }  // namespace
+
+std::vector<const FruitProfile*> ripe_profiles(const FruitSegmentationConfig& cfg, FruitType t, bool type_requested) {
+  std::vector<const FruitProfile*> out{&profile_for(cfg, t)};
+  if (t == FruitType::Apple && type_requested && cfg.yellow_cultivars) out.push_back(&cfg.apple_yellow);
+  return out;
+}
 
 const FruitProfile& green_profile_for(const FruitSegmentationConfig& cfg, FruitType t) {
   switch (t) {
@@ -561,10 +570,10 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
   std::vector<FruitType> types = type ? std::vector<FruitType>{*type}
                                       : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
   std::vector<Candidate> all;
-  for (FruitType t : types) {
-    auto c = candidates_for(hsv_s, depth_s, valid_s, K.fx, kScale, t, profile_for(cfg, t), false, cfg);
-    for (auto& x : c) all.push_back(std::move(x));
-  }
+  for (FruitType t : types)
+    for (const FruitProfile* prof : ripe_profiles(cfg, t, type.has_value())) {
+      for (auto& x : candidates_for(hsv_s, depth_s, valid_s, K.fx, kScale, t, *prof, false, cfg)) all.push_back(std::move(x));
+    }
   // Green and yellow cultivars: the requested type's green window, or the
   // apple's when no type is requested. A green blob that a ripe-coloured
   // candidate already covers is that candidate.

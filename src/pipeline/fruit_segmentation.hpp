@@ -36,6 +36,9 @@ struct FruitBlob {
 };
 
 const FruitProfile& profile_for(const FruitSegmentationConfig& cfg, FruitType t);
+// The ripe-colour windows of a type: its own, and for an apple whose type
+// was requested the yellow cultivars' (FruitSegmentationConfig::apple_yellow).
+std::vector<const FruitProfile*> ripe_profiles(const FruitSegmentationConfig& cfg, FruitType t, bool type_requested);
 // The green/yellow window of a type (green cultivars, unripe fruit).
 const FruitProfile& green_profile_for(const FruitSegmentationConfig& cfg, FruitType t);
 

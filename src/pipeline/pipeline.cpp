@@ -303,14 +303,29 @@ const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, cons
   return nearest;
 }
 
+// The central window of `share` of the frame's width and height
+// (target.centre_window_share).
+cv::Rect central_window(const cv::Size& image, double share) {
+  const cv::Size size(static_cast<int>(std::lround(share * image.width)), static_cast<int>(std::lround(share * image.height)));
+  return {(image.width - size.width) / 2, (image.height - size.height) / 2, size.width, size.height};
+}
+
+// The segmentation config of the search for fruit without depth: ripe
+// colours only, since a green window needs the depth's shape evidence.
+FruitSegmentationConfig depthless_config(const FruitSegmentationConfig& fruit) {
+  FruitSegmentationConfig fc = fruit;
+  fc.depthless_pass = true;
+  fc.green_cultivars = false;
+  return fc;
+}
+
 // The central window's fruits (target.centre_window_share) that no
 // frame-wide candidate already covers by half of the smaller mask.
 void add_centre_window_fruits(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
                               const PipelineConfig& cfg, std::optional<FruitType> type, int max_candidates) {
   const double share = cfg.target.centre_window_share;
   if (!(share > 0)) return;
-  const cv::Size win_size(static_cast<int>(std::lround(share * f.bgr.cols)), static_cast<int>(std::lround(share * f.bgr.rows)));
-  const cv::Rect win((f.bgr.cols - win_size.width) / 2, (f.bgr.rows - win_size.height) / 2, win_size.width, win_size.height);
+  const cv::Rect win = central_window(f.bgr.size(), share);
   for (FruitBlob& b : segment_fruit_in_window(hsv, f.depth_m, f.K, cfg.fruit, type, win, max_candidates)) {
     bool covered = false;
     for (const FruitBlob& c : candidates)
@@ -331,15 +346,42 @@ void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, c
     if (static_cast<int>(candidates.size()) < kMaxRequestCandidates) candidates.push_back(std::move(*b));
 }
 
+// Without a named pixel, when no candidate holds the image centre pixel:
+// a ripe-coloured blob without any depth reading that holds it, found in
+// the central window (target.centre_window_share) at the depth its size
+// gives. A fruit nearer than the sensor's minimum range has no depth, and
+// the fruits found elsewhere in the frame, far behind, are not the one the
+// camera is aimed at (fruit.depthless_fallback).
+void add_depthless_centre_fruit(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
+                                const PipelineConfig& cfg, std::optional<FruitType> type) {
+  const double share = cfg.target.centre_window_share;
+  if (!cfg.fruit.depthless_fallback || !(share > 0) || candidates.empty()) return;
+  const cv::Point p(static_cast<int>(std::lround(0.5 * (f.bgr.cols - 1))), static_cast<int>(std::lround(0.5 * (f.bgr.rows - 1))));
+  for (const FruitBlob& c : candidates)
+    if (c.mask.at<uchar>(p)) return;
+  const FruitSegmentationConfig fc = depthless_config(cfg.fruit);
+  auto depthless_at_centre = [&](const cv::Rect& w) -> std::optional<FruitBlob> {
+    for (FruitBlob& b : segment_fruit_in_window(hsv, f.depth_m, f.K, fc, type, w, cfg.fruit.max_candidates))
+      if (b.mask.at<uchar>(p) && cv::countNonZero(b.mask(b.bbox) & (f.depth_m(b.bbox) > cfg.fruit.min_depth_m)) == 0)
+        return std::move(b);
+    return std::nullopt;
+  };
+  std::optional<FruitBlob> b = depthless_at_centre(central_window(f.bgr.size(), share));
+  if (!b) return;
+  // A fruit that near may be larger than the window: once more in a window
+  // of three times the blob's extent around it.
+  const int ext = std::max(b->bbox.width, b->bbox.height);
+  const cv::Rect around(b->bbox.x + b->bbox.width / 2 - 3 * ext / 2, b->bbox.y + b->bbox.height / 2 - 3 * ext / 2, 3 * ext, 3 * ext);
+  if (std::optional<FruitBlob> whole = depthless_at_centre(around); whole && whole->area_px > b->area_px) b = std::move(whole);
+  candidates.push_back(std::move(*b));
+}
+
 // Sec. IV-A again when the search with depth finds nothing: ripe-coloured
 // blobs without any depth reading, at the depth their size gives
 // (fruit.depthless_fallback).
 std::vector<FruitBlob> segment_fruit_without_depth(const cv::Mat& hsv, const Frame& f, const PipelineConfig& cfg,
                                                    std::optional<FruitType> type, int max_candidates) {
-  FruitSegmentationConfig fc = cfg.fruit;
-  fc.depthless_pass = true;
-  fc.green_cultivars = false;  // a green window needs the depth's shape evidence
-  return segment_fruit_candidates(hsv, f.depth_m, f.K, fc, type, max_candidates);
+  return segment_fruit_candidates(hsv, f.depth_m, f.K, depthless_config(cfg.fruit), type, max_candidates);
 }
 
 // No fruit is a branch: the target's pixels and every fruit-shaped candidate's.
@@ -370,6 +412,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   // fruit's there (fruit.request_window_diameters).
   std::vector<FruitBlob> candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, cfg.fruit, type, max_candidates);
   if (!cfg.target_px) add_centre_window_fruits(candidates, hsv, f, cfg, type, max_candidates);
+  if (!cfg.target_px && cfg.target.centre_depthless) add_depthless_centre_fruit(candidates, hsv, f, cfg, type);
   const size_t colour_found = candidates.size();
   if (!cfg.target_px && cfg.target.centre_sphere) add_centre_sphere(candidates, hsv, f, cfg, type);
   if (!cfg.target_px && candidates.empty() && cfg.fruit.depthless_fallback)

@@ -49,3 +49,36 @@ TEST_CASE("a red apple without depth is found at the depth its size gives; off, 
   const PipelineResult res = run_pipeline(g.frame, green, ellipse);
   CHECK((res.status == Status::NoFruit || cv::countNonZero(res.fruit->mask_visible & (g.ids == 0)) == 0));
 }
+
+TEST_CASE("without a named pixel, a depthless fruit at the centre is chosen over fruit found far behind it", "[fruit][depth][target]") {
+  // A crop around an apple too near for the sensor (no reading on it), with
+  // two apples at 1.6 m that the search with depth finds.
+  const Intrinsics K = centred_camera(240, 240, 917);
+  RayScene s;
+  s.K = K;
+  s.background_z = 2.5;
+  s.ellipsoids.push_back({backproject(K, 120, 120, 0.42), {0.037, 0.037, 0.037}, cv::Vec3b{40, 30, 185}});
+  s.ellipsoids.push_back({backproject(K, 215, 30, 1.6), {0.037, 0.037, 0.037}, cv::Vec3b{40, 30, 185}});
+  s.ellipsoids.push_back({backproject(K, 25, 215, 1.6), {0.037, 0.037, 0.037}, cv::Vec3b{40, 30, 185}});
+  Rendered r = render(s);
+  r.frame.depth_m.setTo(0, r.ids == 0);
+  PipelineConfig cfg;
+  cfg.fruit_type = FruitType::Apple;
+  const EllipseCompletion ellipse(cfg.ellipse);
+  const PipelineResult res = run_pipeline(r.frame, cfg, ellipse);
+  INFO("status " << to_string(res.status));
+  REQUIRE(res.fruit);
+  CHECK(iou(res.fruit->mask_visible, r.ids == 0) >= 0.9);
+  CHECK(std::abs(res.fruit->center_m.z() - 0.42) <= 0.05);
+  // Off, the fruit found with depth are the only candidates.
+  cfg.target.centre_depthless = false;
+  const PipelineResult off = run_pipeline(r.frame, cfg, ellipse);
+  REQUIRE(off.fruit);
+  CHECK(cv::countNonZero(off.fruit->mask_visible & (r.ids == 0)) == 0);
+  // A blob at the centre with depth readings is not taken for a depthless one.
+  Rendered with_depth = render(s);
+  cfg.target.centre_depthless = true;
+  const PipelineResult d = run_pipeline(with_depth.frame, cfg, ellipse);
+  REQUIRE(d.fruit);
+  CHECK(std::abs(d.fruit->center_m.z() - 0.42) <= 0.05);
+}
