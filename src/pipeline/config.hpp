@@ -298,6 +298,18 @@ struct CompletionGuardConfig {
   double size_tolerance = 0.1;
 };
 
+// Sec. IV-B, after the completion: a pixel outside the visible fruit whose
+// depth reading lies behind the fruit (beyond its median visible depth by
+// margin_radii fruit radii plus noise_per_m2 z^2) shows what is behind the
+// fruit, so the fruit does not cover it; it is taken out of the completed
+// mask. Pixels without a reading and pixels of occluders stay. enabled =
+// false: the estimator's mask as it is. See docs/method.md, "Free space".
+struct FreeSpaceConfig {
+  bool enabled = true;
+  double margin_radii = 1.0;
+  double noise_per_m2 = 0.012;
+};
+
 // What stands in front of the fruit inside the ROI (the occluder mask the
 // completion leaves out of its fit, Hypothesis 2).
 struct OccluderMaskConfig {
@@ -548,6 +560,7 @@ struct PipelineConfig {
   RoiConfig roi;
   EllipseCompletionConfig ellipse;
   CompletionGuardConfig completion_guard;
+  FreeSpaceConfig free_space;
   OccluderMaskConfig occluder;
   ViewGradientConfig view_gradient;
   ColourConstancyConfig colour_constancy;  // used by the branch segmentation

@@ -168,6 +168,14 @@ cv::Mat checked_completion(const CompletionInput& cin, const cv::Rect& roi, cons
   return excess(geometric) < own ? geometric : full;
 }
 
+// Free space (FreeSpaceConfig): where the camera sees past the fruit's
+// depth, the fruit is not; the completion leaves those pixels.
+void remove_seen_behind(cv::Mat& full_roi, const CompletionInput& cin, double radius_m, const FreeSpaceConfig& cfg) {
+  const double z = cin.fruit_depth_m;
+  const float z_behind = static_cast<float>(z + cfg.margin_radii * radius_m + cfg.noise_per_m2 * z * z);
+  full_roi.setTo(0, (cin.depth_m > z_behind) & (cin.visible_mask == 0));
+}
+
 // Sec. IV-B to VI-A for one segmented fruit: ROI, completion, occlusion
 // ratio and view gradient, centre and size in 3D, view frustum.
 FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const PipelineConfig& cfg,
@@ -187,7 +195,8 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
                                     prior_px, cfg.occluder);
 
   // Sec. IV-B: the completed fruit M-hat', reinserted by r.
-  const cv::Mat full_roi = checked_completion(cin, roi, completion, profile, f.K, cfg);
+  cv::Mat full_roi = checked_completion(cin, roi, completion, profile, f.K, cfg);
+  if (cfg.free_space.enabled) remove_seen_behind(full_roi, cin, 0.5 * profile.diameter_m, cfg.free_space);
 
   // Sec. V-A: occlusion ratio and view gradient.
   const ViewGradient g = view_gradient(cin.visible_mask, full_roi, cfg.view_gradient);

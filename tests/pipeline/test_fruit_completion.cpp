@@ -159,3 +159,31 @@ TEST_CASE("the size guard replaces a completion outside the profile's plausible 
   CHECK(d > 1.2 * true_d);
   CHECK(d < cfg.fruit.orange.max_diameter_m);
 }
+
+TEST_CASE("free space: a completion leaves the pixels where the camera sees past the fruit, not occluders or holes",
+          "[completion]") {
+  // A disc 1.4 times the fruit across, inside the plausible range, spills over
+  // the background (1.6 m, behind the fruit at 0.62 m) and over the branch in
+  // front. The left half of the background has no depth reading.
+  const RayScene s = fruit_with_bar(0.018, 0.012);
+  Rendered r = render(s);
+  const cv::Mat background = r.ids == -1;
+  cv::Mat left = cv::Mat::zeros(background.size(), CV_8UC1);
+  left(cv::Rect(0, 0, left.cols / 2, left.rows)).setTo(255);
+  r.frame.depth_m.setTo(0, background & left);
+  PipelineConfig cfg;
+  const DiscCompletion spill(1.4);
+  const PipelineResult res = run_pipeline(r.frame, cfg, spill);
+  REQUIRE(res.fruit.has_value());
+  const cv::Mat& full = res.fruit->mask_full;
+  CHECK(cv::countNonZero(full & background & ~left) == 0);  // seen past the fruit: not fruit
+  CHECK(cv::countNonZero(full & background & left) > 0);    // no reading there: unknown, kept
+  CHECK(cv::countNonZero(full & (r.ids == 1000)) > 0);      // the branch in front: kept
+  // The fruit's own hidden part, under the branch, stays.
+  const cv::Mat whole = whole_fruit_mask(s);
+  CHECK(cv::countNonZero(whole & full) >= 0.95 * cv::countNonZero(whole));
+  cfg.free_space.enabled = false;
+  const PipelineResult off = run_pipeline(r.frame, cfg, spill);
+  REQUIRE(off.fruit.has_value());
+  CHECK(cv::countNonZero(off.fruit->mask_full & background & ~left) > 0);
+}
