@@ -571,9 +571,8 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
                                       : std::vector<FruitType>{FruitType::Apple, FruitType::Lemon, FruitType::Orange};
   std::vector<Candidate> all;
   for (FruitType t : types)
-    for (const FruitProfile* prof : ripe_profiles(cfg, t, type.has_value())) {
+    for (const FruitProfile* prof : ripe_profiles(cfg, t, type.has_value()))
       for (auto& x : candidates_for(hsv_s, depth_s, valid_s, K.fx, kScale, t, *prof, false, cfg)) all.push_back(std::move(x));
-    }
   // Green and yellow cultivars: the requested type's green window, or the
   // apple's when no type is requested. A green blob that a ripe-coloured
   // candidate already covers is that candidate.

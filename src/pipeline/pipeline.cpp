@@ -343,14 +343,24 @@ void add_centre_window_fruits(std::vector<FruitBlob>& candidates, const cv::Mat&
   }
 }
 
+cv::Point centre_pixel(const cv::Size& image) {
+  return {static_cast<int>(std::lround(0.5 * (image.width - 1))), static_cast<int>(std::lround(0.5 * (image.height - 1)))};
+}
+
+// Whether some candidate's visible part holds the image centre pixel.
+bool centre_held(const std::vector<FruitBlob>& candidates, const cv::Size& image) {
+  const cv::Point p = centre_pixel(image);
+  for (const FruitBlob& c : candidates)
+    if (c.mask.at<uchar>(p)) return true;
+  return false;
+}
+
 // The depth sphere at the image centre (target.centre_sphere) when no
 // candidate's visible part holds the centre pixel.
 void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
                        const PipelineConfig& cfg, std::optional<FruitType> type) {
+  if (centre_held(candidates, f.bgr.size())) return;
   const cv::Point2d centre(0.5 * (f.bgr.cols - 1), 0.5 * (f.bgr.rows - 1));
-  const cv::Point p(static_cast<int>(std::lround(centre.x)), static_cast<int>(std::lround(centre.y)));
-  for (const FruitBlob& c : candidates)
-    if (c.mask.at<uchar>(p)) return;
   if (std::optional<FruitBlob> b = fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type, centre))
     if (static_cast<int>(candidates.size()) < kMaxRequestCandidates) candidates.push_back(std::move(*b));
 }
@@ -364,10 +374,8 @@ void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, c
 void add_depthless_centre_fruit(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
                                 const PipelineConfig& cfg, std::optional<FruitType> type) {
   const double share = cfg.target.centre_window_share;
-  if (!cfg.fruit.depthless_fallback || !(share > 0) || candidates.empty()) return;
-  const cv::Point p(static_cast<int>(std::lround(0.5 * (f.bgr.cols - 1))), static_cast<int>(std::lround(0.5 * (f.bgr.rows - 1))));
-  for (const FruitBlob& c : candidates)
-    if (c.mask.at<uchar>(p)) return;
+  if (!cfg.fruit.depthless_fallback || !(share > 0) || candidates.empty() || centre_held(candidates, f.bgr.size())) return;
+  const cv::Point p = centre_pixel(f.bgr.size());
   const FruitSegmentationConfig fc = depthless_config(cfg.fruit);
   auto depthless_at_centre = [&](const cv::Rect& w) -> std::optional<FruitBlob> {
     for (FruitBlob& b : segment_fruit_in_window(hsv, f.depth_m, f.K, fc, type, w, cfg.fruit.max_candidates))
