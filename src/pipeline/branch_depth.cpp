@@ -1,6 +1,7 @@
 // Depth-ridge branch pixels beside the colour rule of Sec. V-B (see
 // branch_depth.hpp; docs/method.md, "Branch depth ridges").
 #include "pipeline/branch_depth.hpp"
+#include "pipeline/components.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -86,8 +87,9 @@ void remove_wide_parts(cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics& 
 
 void keep_branch_shaped(cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics& K, const BranchDepthConfig& cfg) {
   remove_wide_parts(mask, depth_m, K, cfg.max_width_m);
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const Components comps = connected_components(mask);
+  const cv::Mat& labels = comps.labels;
+  const int n = comps.count();
   if (n <= 1) return;
   // Width of a piece: twice its largest inscribed radius (distance
   // transform), so a disc is as wide as it is long; length: area over
@@ -112,7 +114,7 @@ void keep_branch_shaped(cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics&
   for (int i = 1; i < n; ++i) {
     const size_t k = static_cast<size_t>(i);
     if (z_count[k] == 0) continue;
-    const double area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const double area = comps.stats[k].area;
     const double z = z_sum[k] / z_count[k];
     const double width_px = std::max(1.0, 2.0 * max_dist[k]);
     const double length_px = area / width_px;

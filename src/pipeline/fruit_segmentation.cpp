@@ -10,6 +10,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/components.hpp"
 #include "pipeline/fruit_shape.hpp"
 #include "pipeline/fruit_split.hpp"
 
@@ -348,15 +349,16 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
   // so that a fruit in front of leaves is a blob of its own.
   if (green) mask.setTo(0, depth_edge_mask(mask, depth_m, cfg.split.depth_edge_radii * 0.5 * prof.diameter_m, cfg.split.depth_noise_per_m2));
   if (cfg.open_kernel_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::Mat());
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const Components comps = connected_components(mask);
+  const cv::Mat& labels = comps.labels;
+  const int n = comps.count();
   const double a2 = double(scale) * scale;  // area of one search pixel in image pixels
   const double f_small = fx / scale;
   std::vector<Piece> pieces;
   for (int l = 1; l < n; ++l) {
-    const int area = stats.at<int>(l, cv::CC_STAT_AREA);
+    const int area = comps.stats[static_cast<size_t>(l)].area;
     if (area * a2 < cfg.min_piece_area_fraction * cfg.min_blob_area_px) continue;  // small pieces may still join a fruit
-    const cv::Rect bb(stats.at<int>(l, 0), stats.at<int>(l, 1), stats.at<int>(l, 2), stats.at<int>(l, 3));
+    const cv::Rect bb = comps.stats[static_cast<size_t>(l)].box;
     std::vector<float> zs;
     for (int r = bb.y; r < bb.y + bb.height; ++r) {
       const int* lr = labels.ptr<int>(r);

@@ -1,0 +1,39 @@
+// Connected components with area and box (see components.hpp).
+#include "pipeline/components.hpp"
+
+#include <algorithm>
+#include <climits>
+
+#include <opencv2/imgproc.hpp>
+
+namespace pushview {
+
+Components connected_components(const cv::Mat& mask) {
+  CV_Assert(mask.type() == CV_8UC1);
+  Components out;
+  const int n = cv::connectedComponents(mask, out.labels, 8, CV_32S);
+  std::vector<int> x0(static_cast<size_t>(n), INT_MAX), y0(static_cast<size_t>(n), INT_MAX);
+  std::vector<int> x1(static_cast<size_t>(n), -1), y1(static_cast<size_t>(n), -1);
+  out.stats.assign(static_cast<size_t>(n), ComponentStats{});
+  int foreground = 0;
+  for (int r = 0; r < out.labels.rows; ++r) {
+    const int* l = out.labels.ptr<int>(r);
+    for (int c = 0; c < out.labels.cols; ++c) {
+      const size_t k = static_cast<size_t>(l[c]);
+      if (k == 0) continue;
+      ++foreground;
+      ++out.stats[k].area;
+      // Rows arrive in order: the first row seen is the top, the last the bottom.
+      if (y0[k] == INT_MAX) y0[k] = r;
+      y1[k] = r;
+      x0[k] = std::min(x0[k], c);
+      x1[k] = std::max(x1[k], c);
+    }
+  }
+  out.stats[0].area = static_cast<int>(mask.total()) - foreground;
+  for (size_t k = 1; k < out.stats.size(); ++k)
+    if (out.stats[k].area > 0) out.stats[k].box = cv::Rect(x0[k], y0[k], x1[k] - x0[k] + 1, y1[k] - y0[k] + 1);
+  return out;
+}
+
+}  // namespace pushview

@@ -1,0 +1,32 @@
+// Connected components of a binary mask with each one's area and box: the
+// blob step of Sec. IV-A (one blob per connected fruit-coloured region) and
+// the branch-shape filter of docs/method.md, "Branch depth ridges".
+//
+// cv::connectedComponents labels, and one pass over its labels counts the
+// area and the box: in OpenCV 4.6 cv::connectedComponentsWithStats spends
+// five times the labelling on its statistics (a 640x480 ridge mask: 2.3 ms
+// against 0.4 ms). The labels are the same as that function's, since both
+// run the same labelling.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace pushview {
+
+struct ComponentStats {
+  int area = 0;  // pixels
+  cv::Rect box;  // tight bounding box, in the mask's pixels
+};
+
+struct Components {
+  cv::Mat labels;                    // CV_32SC1, 0 = background, 1..n-1 the components
+  std::vector<ComponentStats> stats;  // one per label; stats[0], the background, has its area only
+  int count() const { return static_cast<int>(stats.size()); }
+};
+
+// `mask` CV_8UC1, non-zero = foreground; 8-connectivity.
+Components connected_components(const cv::Mat& mask);
+
+}  // namespace pushview
