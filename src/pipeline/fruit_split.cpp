@@ -92,6 +92,38 @@ int find_root(std::vector<int>& parent, int i) {
 
 }  // namespace
 
+cv::Mat window_maxima(const cv::Mat& map, const cv::Mat& kernel, float min_value) {
+  CV_Assert(map.type() == CV_32FC1 && kernel.type() == CV_8UC1 && kernel.rows % 2 == 1 && kernel.cols % 2 == 1);
+  // The window's offsets, those of the 3x3 neighbourhood first: a pixel with
+  // a greater neighbour there fails at once, and only pixels on the map's
+  // ridges scan their whole window.
+  std::vector<cv::Point> offsets;
+  for (const bool near : {true, false})
+    for (int r = 0; r < kernel.rows; ++r)
+      for (int c = 0; c < kernel.cols; ++c) {
+        const cv::Point d(c - kernel.cols / 2, r - kernel.rows / 2);
+        if (kernel.at<uchar>(r, c) && near == (std::abs(d.x) <= 1 && std::abs(d.y) <= 1)) offsets.push_back(d);
+      }
+  cv::Mat out = cv::Mat::zeros(map.size(), CV_8UC1);
+  const int rows = map.rows, cols = map.cols;
+  for (int r = 0; r < rows; ++r) {
+    const float* m = map.ptr<float>(r);
+    uchar* o = out.ptr<uchar>(r);
+    for (int c = 0; c < cols; ++c) {
+      const float v = m[c];
+      if (!(v >= min_value)) continue;
+      bool is_max = true;
+      for (size_t k = 0; k < offsets.size() && is_max; ++k) {
+        const int rr = r + offsets[k].y, cc = c + offsets[k].x;
+        // Outside the map is lower than anything, as the dilation's border.
+        is_max = rr < 0 || cc < 0 || rr >= rows || cc >= cols || !(map.at<float>(rr, cc) > v);
+      }
+      if (is_max) o[c] = 255;
+    }
+  }
+  return out;
+}
+
 std::vector<cv::Mat> split_touching_fruit(const cv::Mat& mask, const cv::Mat& depth_m, double expected_diameter_px,
                                           double radius_m, const FruitSplitConfig& cfg) {
   const double r_px = 0.5 * expected_diameter_px;
@@ -107,10 +139,9 @@ std::vector<cv::Mat> split_touching_fruit(const cv::Mat& mask, const cv::Mat& de
   // Markers: maxima of the distance map within a window of peak_window_radii
   // R, at least min_core_radii R deep (a fruit's inscribed disc).
   const int win = std::max(3, 2 * static_cast<int>(std::lround(cfg.peak_window_radii * r_px)) + 1);
-  cv::Mat dil;
-  cv::dilate(dist, dil, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(win, win)));
   const float min_core = static_cast<float>(cfg.min_core_radii * r_px);
-  cv::Mat peaks = (dist >= dil) & (dist >= min_core);
+  const cv::Mat peaks =
+      window_maxima(dist, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(win, win)), min_core);
   cv::Mat markers;
   int n_markers = cv::connectedComponents(peaks, markers, 8, CV_32S) - 1;
   if (n_markers <= 1) return {mask.clone()};

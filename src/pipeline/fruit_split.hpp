@@ -31,4 +31,10 @@ std::vector<cv::Mat> split_touching_fruit(const cv::Mat& mask, const cv::Mat& de
 // cutting a far fruit's own surface.
 cv::Mat depth_edge_mask(const cv::Mat& mask, const cv::Mat& depth_m, double step_m, double noise_per_m2 = 0);
 
+// The markers' test: pixels of `map` (CV_32FC1) at least min_value that no
+// pixel of the window `kernel` (CV_8UC1, odd-sized, centred) exceeds, as
+// 0/255; the same as (map >= dilate(map, kernel)) & (map >= min_value),
+// without dilating the whole map.
+cv::Mat window_maxima(const cv::Mat& map, const cv::Mat& kernel, float min_value);
+
 }  // namespace pushview

@@ -14,6 +14,7 @@
 
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_segmentation.hpp"
+#include "pipeline/fruit_split.hpp"
 #include "pipeline/pipeline.hpp"
 #include "support/raycast.hpp"
 
@@ -107,5 +108,30 @@ TEST_CASE("clusters of 2-5 touching apples: one candidate per fruit, sizes withi
                    << " with one candidate, " << t.size_ok << " sized within 10%");
     CHECK(t.one_candidate >= 0.9 * t.fruits);
     CHECK(t.size_ok >= 0.9 * t.fruits);
+  }
+}
+
+TEST_CASE("window maxima: the same pixels as the test against a dilation, for every window size", "[split][property]") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0.f, 10.f);
+  for (const int win : {3, 5, 11, 35}) {
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(win, win));
+    for (const cv::Size size : {cv::Size(1, 1), cv::Size(9, 4), cv::Size(102, 76)}) {
+      // Smooth maps (blurred noise, with ridges and plateaus) and rounded
+      // ones (ties everywhere), as a distance transform gives.
+      cv::Mat map(size, CV_32FC1);
+      for (int r = 0; r < map.rows; ++r)
+        for (int c = 0; c < map.cols; ++c) map.at<float>(r, c) = u(rng);
+      cv::Mat smooth, rounded;
+      cv::GaussianBlur(map, smooth, cv::Size(7, 7), 2.0);
+      smooth.convertTo(rounded, CV_8U);
+      rounded.convertTo(rounded, CV_32F);
+      for (const cv::Mat& m : {map, smooth, rounded}) {
+        cv::Mat dil;
+        cv::dilate(m, dil, kernel);
+        const cv::Mat expected = (m >= dil) & (m >= 4.f);
+        REQUIRE(cv::countNonZero(window_maxima(m, kernel, 4.f) != expected) == 0);
+      }
+    }
   }
 }
