@@ -33,6 +33,19 @@ int wrap180(int h) { return ((h % 180) + 180) % 180; }
 // A hue peak of fewer (smoothed) pixels is noise, not a fruit's colour.
 constexpr double kMinHuePeakPixels = 4;
 
+// The median of integer values 0..255 given as their histogram (n in all):
+// the value at index n / 2 of the sorted values, as median_of takes it.
+double histogram_median(const double (&hist)[256], double n) {
+  if (n <= 0) return 0.0;
+  const double index = std::floor(n / 2);
+  double below = 0;
+  for (int v = 0; v < 256; ++v) {
+    below += hist[v];
+    if (below > index) return v;
+  }
+  return 255.0;
+}
+
 double median_of(std::vector<float>& v) {
   if (v.empty()) return 0.0;
   auto mid = v.begin() + static_cast<long>(v.size() / 2);
@@ -112,16 +125,12 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
   // fraction of their median. Floored by the profile either way.
   double shist[256] = {0};
   double n = 0;
-  std::vector<float> sats;
   for (int r = 0; r < hsv.rows; ++r) {
     const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
     for (int c = 0; c < hsv.cols; ++c)
-      if (row[c][1] >= smin && row[c][2] >= vmin && hue_in(row[c][0], band.lo, band.hi)) {
-        shist[row[c][1]] += 1, n += 1;
-        sats.push_back(row[c][1]);
-      }
+      if (row[c][1] >= smin && row[c][2] >= vmin && hue_in(row[c][0], band.lo, band.hi)) shist[row[c][1]] += 1, n += 1;
   }
-  double thr = cfg.adaptive_sat_fraction * median_of(sats);
+  double thr = cfg.adaptive_sat_fraction * histogram_median(shist, n);
   const OtsuSplit split = otsu_split(shist);
   if (split.mean_hi - split.mean_lo > cfg.otsu_min_mode_gap && split.count_hi > cfg.otsu_min_upper_share * n)
     thr = std::max(thr, double(split.threshold + 1));
