@@ -120,6 +120,8 @@ template <class F> void visit(Hough3DConfig& c, F&& f) {
   f("d_pi_m", c.d_pi_m); f("extent_margin_px", c.extent_margin_px);
   f("extent_margin_m", c.extent_margin_m); f("cell_m", c.cell_m);
   f("threshold", c.threshold); f("min_length_m", c.min_length_m); f("max_gap_m", c.max_gap_m);
+  f("short_min_length_m", c.short_min_length_m); f("short_max_angle_rad", c.short_max_angle_rad);
+  f("short_max_offset_m", c.short_max_offset_m); f("short_max_gap_m", c.short_max_gap_m);
   f("point_stride", c.point_stride); f("merge_angle_rad", c.merge_angle_rad);
   f("merge_dist_m", c.merge_dist_m); f("offset_to_axis", c.offset_to_axis);
   f("max_raster_lines", c.max_raster_lines); f("refine_band_m", c.refine_band_m);

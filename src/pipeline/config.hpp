@@ -423,6 +423,15 @@ struct Hough3DConfig {
   // texture through (benchmarks/scenes precision 0.81; 0.06: 0.95, recall
   // 0.71 -> 0.70 with hough2d.max_gap_px 16).
   double min_length_m = 0.06;
+  // A shorter line (at least short_min_length_m) is kept when it continues
+  // a kept line across an occluder: parallel within short_max_angle_rad,
+  // both its ends within short_max_offset_m of that line, and its nearer
+  // end within short_max_gap_m of that line's extent (docs/method.md,
+  // "Short pieces of a branch behind an occluder"). 0: no short line kept.
+  double short_min_length_m = 0.03;
+  double short_max_angle_rad = 0.17;  // ~10 degrees
+  double short_max_offset_m = 0.025;
+  double short_max_gap_m = 0.20;      // a fruit or a few leaves across the branch
   double max_gap_m = 0.02;
   int point_stride = 2;            // every 2nd pixel in u and v: 4x faster, same accuracy
   double merge_angle_rad = 0.17;   // 3D duplicates: within ~10 degrees and

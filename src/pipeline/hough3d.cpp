@@ -207,7 +207,7 @@ Eigen::Matrix3d rotation_normal_to_z(const Eigen::Vector3d& n_cam) {
 }
 
 std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const BranchPoints& pts, const Intrinsics& K,
-                                            const Hough3DConfig& cfg) {
+                                            const Hough3DConfig& cfg, std::vector<Segment3D>* short_out) {
   std::vector<Segment3D> out;
   const Eigen::Vector3d ray0_cam = pixel_ray(K, s.seg.p0_px.x(), s.seg.p0_px.y());
   const Eigen::Vector3d ray1_cam = pixel_ray(K, s.seg.p1_px.x(), s.seg.p1_px.y());
@@ -251,20 +251,61 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
     if (refined.size() == before) break;
     drop_explained_points(remaining_plane, refined, before, band_m, cfg.max_gap_m);
   }
+  // Shorter lines, for the caller's continuation test only: one more raster
+  // Hough on the points no line explains, with the shorter minimum length,
+  // so that the lines above stay as they were.
+  std::vector<PlaneLine> short_refined;
+  if (short_out && cfg.short_min_length_m > 0 && cfg.short_min_length_m < cfg.min_length_m &&
+      remaining_plane.size() >= static_cast<size_t>(cfg.threshold)) {
+    Hough3DConfig short_cfg = cfg;
+    short_cfg.min_length_m = cfg.short_min_length_m;
+    int short_refinements = 0;
+    refine_raster_lines(remaining_plane, short_cfg, band_m, short_refined, short_refinements);
+  }
   // Lines 10-11: back to metres in the plane frame, then R(K, -alpha).
   const Eigen::Matrix3d R_cam_plane = R_plane_cam.transpose();
-  for (const PlaneLine& line : refined) {
-    if (line.t_max - line.t_min < cfg.min_length_m) continue;
-    auto lift = [&](double t_m) {
-      const Eigen::Vector2d q_plane = line.origin_plane + t_m * line.dir_plane;
-      return Eigen::Vector3d(R_cam_plane * Eigen::Vector3d(q_plane.x(), q_plane.y(), 0.0));
-    };
-    Segment3D seg{lift(line.t_min), lift(line.t_max), false};
-    if (seg.p0_m.z() <= 0 || seg.p1_m.z() <= 0) continue;
-    if (cfg.offset_to_axis && s.radius_px > 0) offset_to_axis(seg, s.radius_px, K, cfg.d_pi_m);
-    out.push_back(seg);
-  }
+  auto lift_lines = [&](const std::vector<PlaneLine>& lines, double min_length_m, std::vector<Segment3D>& into) {
+    for (const PlaneLine& line : lines) {
+      if (line.t_max - line.t_min < min_length_m) continue;
+      auto lift = [&](double t_m) {
+        const Eigen::Vector2d q_plane = line.origin_plane + t_m * line.dir_plane;
+        return Eigen::Vector3d(R_cam_plane * Eigen::Vector3d(q_plane.x(), q_plane.y(), 0.0));
+      };
+      Segment3D seg{lift(line.t_min), lift(line.t_max), false};
+      if (seg.p0_m.z() <= 0 || seg.p1_m.z() <= 0) continue;
+      if (cfg.offset_to_axis && s.radius_px > 0) offset_to_axis(seg, s.radius_px, K, cfg.d_pi_m);
+      into.push_back(seg);
+    }
+  };
+  lift_lines(refined, cfg.min_length_m, out);
+  if (short_out) lift_lines(short_refined, cfg.short_min_length_m, *short_out);
   return out;
+}
+
+std::vector<Segment3D> collinear_continuations(const std::vector<Segment3D>& short_lines,
+                                               const std::vector<Segment3D>& lines, const Hough3DConfig& cfg) {
+  std::vector<Segment3D> kept;
+  const double cos_max = std::cos(cfg.short_max_angle_rad);
+  for (const Segment3D& s : short_lines) {
+    const Eigen::Vector3d dir_s = (s.p1_m - s.p0_m).normalized();
+    for (const Segment3D& l : lines) {
+      const double len_l = (l.p1_m - l.p0_m).norm();
+      if (len_l <= 0) continue;
+      const Eigen::Vector3d dir_l = (l.p1_m - l.p0_m) / len_l;
+      if (std::abs(dir_l.dot(dir_s)) < cos_max) continue;
+      if (point_line_distance(s.p0_m, l.p0_m, dir_l) > cfg.short_max_offset_m ||
+          point_line_distance(s.p1_m, l.p0_m, dir_l) > cfg.short_max_offset_m)
+        continue;
+      // The gap between the two along the line: from the long line's
+      // extent [0, len_l] to the short one's nearer end (0 when they overlap).
+      const double t0 = (s.p0_m - l.p0_m).dot(dir_l), t1 = (s.p1_m - l.p0_m).dot(dir_l);
+      const double gap = std::max({0.0, std::min(t0, t1) - len_l, -std::max(t0, t1)});
+      if (gap > cfg.short_max_gap_m) continue;
+      kept.push_back(s);
+      break;
+    }
+  }
+  return kept;
 }
 
 namespace {
@@ -305,10 +346,16 @@ std::vector<Segment3D> merge_similar_3d(std::vector<Segment3D> segs, const Hough
 std::vector<Segment3D> detect_segments_3d(const std::vector<BranchSegment2D>& segs2d, const cv::Mat& branch_mask,
                                           const cv::Mat& depth_m, const Intrinsics& K, const Hough3DConfig& cfg) {
   const BranchPoints pts = branch_points(branch_mask, depth_m, K, cfg.point_stride);
-  std::vector<Segment3D> all;
+  std::vector<Segment3D> all, short_lines;
   for (const auto& s : segs2d) {
-    auto found = extend_segment_to_3d(s, pts, K, cfg);
+    auto found = extend_segment_to_3d(s, pts, K, cfg, &short_lines);
     all.insert(all.end(), found.begin(), found.end());
+  }
+  if (!short_lines.empty()) {
+    // A short piece counts only as the continuation of a line of full
+    // length: alone it is as likely an edge of a leaf or texture.
+    const std::vector<Segment3D> long_lines = merge_similar_3d(all, cfg);
+    for (const Segment3D& s : collinear_continuations(short_lines, long_lines, cfg)) all.push_back(s);
   }
   return merge_similar_3d(std::move(all), cfg);
 }

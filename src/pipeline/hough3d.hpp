@@ -35,9 +35,17 @@ BranchPoints branch_points(const cv::Mat& branch_mask, const cv::Mat& depth_m, c
 // The rotation that takes the unit plane normal n onto the z axis.
 Eigen::Matrix3d rotation_normal_to_z(const Eigen::Vector3d& n);
 
-// The 3D segments from one 2D segment (Algorithm 1, lines 5-11).
+// The 3D segments from one 2D segment (Algorithm 1, lines 5-11), at least
+// cfg.min_length_m long. With `short_out`, the lines between
+// cfg.short_min_length_m and cfg.min_length_m go there.
 std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const BranchPoints& pts, const Intrinsics& K,
-                                            const Hough3DConfig& cfg);
+                                            const Hough3DConfig& cfg, std::vector<Segment3D>* short_out = nullptr);
+
+// The short lines that continue one of `lines` across a gap (the
+// cfg.short_* rule): parallel to it, on its line, and their nearer end
+// within cfg.short_max_gap_m of its extent.
+std::vector<Segment3D> collinear_continuations(const std::vector<Segment3D>& short_lines,
+                                               const std::vector<Segment3D>& lines, const Hough3DConfig& cfg);
 
 // Merges 3D segments that are near-parallel and near each other (the same
 // branch found from several 2D segments).

@@ -190,3 +190,45 @@ TEST_CASE("branch points join a 2D segment's plane a metric margin beyond its en
     CHECK(pixels.second - pixels.first < metric.second - metric.first - 0.02);
   }
 }
+
+TEST_CASE("a short line counts when it continues a long one across a gap, and only then", "[hough3d]") {
+  // A long line along x at 1 m, from -0.15 to 0.05; short pieces of 4 cm
+  // (below hough3d.min_length_m, 6 cm) around it. Defaults: parallel within
+  // 10 degrees, both ends within 2.5 cm of the long line, the nearer end
+  // within 20 cm of its extent.
+  const Hough3DConfig cfg;
+  const std::vector<Segment3D> long_lines{{{-0.15, 0, 1}, {0.05, 0, 1}, false}};
+  auto kept = [&](const Segment3D& s) { return collinear_continuations({s}, long_lines, cfg).size() == 1; };
+  CHECK(kept({{0.12, 0, 1}, {0.16, 0, 1}, false}));          // 7 cm beyond the end: a fruit's width hides it
+  CHECK(kept({{-0.21, 0.01, 1}, {-0.25, 0.01, 1}, false}));  // before the start, reversed, 1 cm off the line
+  CHECK(kept({{0.0, 0.0, 1.0}, {0.04, 0.0, 1.0}, false}));   // overlapping: no gap
+  CHECK_FALSE(kept({{0.30, 0, 1}, {0.34, 0, 1}, false}));    // 25 cm beyond: another piece of wood
+  CHECK_FALSE(kept({{0.12, 0.04, 1}, {0.16, 0.04, 1}, false}));  // parallel, 4 cm beside it
+  const double a = 20 * M_PI / 180;                          // 20 degrees off, from the line's end on
+  CHECK_FALSE(kept({{0.06, 0, 1}, {0.06 + 0.04 * std::cos(a), 0.04 * std::sin(a), 1}, false}));
+  CHECK_FALSE(kept({{0.12, 0, 1.04}, {0.16, 0, 1.04}, false}));  // on the same rays, 4 cm behind
+}
+
+TEST_CASE("a branch piece shorter than the minimum beyond a fruit in front of it is found", "[hough3d]") {
+  // A branch at 0.42 m; a green fruit in front hides x in [0.015, 0.085]
+  // of it: a 16.5 cm piece, then a 4.5 cm one, each its own 2D segment.
+  RayScene s;
+  s.background_z = 1.0;
+  s.cylinders.push_back({{-0.15, 0.0, 0.42}, {0.13, 0.0, 0.42}, 0.006, kBark});
+  s.ellipsoids.push_back({{0.05 * 0.36 / 0.42, 0.0, 0.36}, {0.03, 0.03, 0.03}, {60, 160, 80}});
+  const Rendered r = render(s);
+  auto covers_short_piece = [](const std::vector<Segment3D>& found) {
+    for (const auto& f : found) {
+      const double lo = std::min(f.p0_m.x(), f.p1_m.x()), hi = std::max(f.p0_m.x(), f.p1_m.x());
+      const double z = 0.5 * (f.p0_m.z() + f.p1_m.z());
+      if (lo <= 0.095 && hi >= 0.12 && std::abs(f.p0_m.y()) < 0.01 && std::abs(z - 0.42) < 0.015) return true;
+    }
+    return false;
+  };
+  PipelineConfig cfg;
+  const auto found = detect(r, cfg);
+  for (const auto& f : found) UNSCOPED_INFO("found " << f.p0_m.transpose() << " -> " << f.p1_m.transpose());
+  CHECK(covers_short_piece(found));
+  cfg.hough3d.short_min_length_m = 0;  // no short line kept: the piece is lost
+  CHECK_FALSE(covers_short_piece(detect(r, cfg)));
+}
