@@ -282,37 +282,42 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
   return out;
 }
 
+namespace {
+
+double segment_length_m(const Segment3D& s) { return (s.p1_m - s.p0_m).norm(); }
+
+// Whether s lies on k's line: parallel within acos(cos_max), both its ends
+// within max_offset_m of the line, and no more than max_gap_m beyond k's
+// extent along it (overlapping counts). *t_lo and *t_hi get s's extent
+// along k, from k.p0_m towards k.p1_m.
+bool on_line_of(const Segment3D& s, const Segment3D& k, double cos_max, double max_offset_m, double max_gap_m,
+                double* t_lo, double* t_hi) {
+  const double len_k = segment_length_m(k);
+  const Eigen::Vector3d dir_k = (k.p1_m - k.p0_m) / len_k;
+  if (std::abs(dir_k.dot((s.p1_m - s.p0_m).normalized())) < cos_max) return false;
+  if (point_line_distance(s.p0_m, k.p0_m, dir_k) > max_offset_m || point_line_distance(s.p1_m, k.p0_m, dir_k) > max_offset_m)
+    return false;
+  const double t0 = (s.p0_m - k.p0_m).dot(dir_k), t1 = (s.p1_m - k.p0_m).dot(dir_k);
+  *t_lo = std::min(t0, t1), *t_hi = std::max(t0, t1);
+  return !(*t_hi < -max_gap_m || *t_lo > len_k + max_gap_m);
+}
+
+}  // namespace
+
 std::vector<Segment3D> collinear_continuations(const std::vector<Segment3D>& short_lines,
                                                const std::vector<Segment3D>& lines, const Hough3DConfig& cfg) {
   std::vector<Segment3D> kept;
   const double cos_max = std::cos(cfg.short_max_angle_rad);
   for (const Segment3D& s : short_lines) {
-    const Eigen::Vector3d dir_s = (s.p1_m - s.p0_m).normalized();
-    for (const Segment3D& l : lines) {
-      const double len_l = (l.p1_m - l.p0_m).norm();
-      if (len_l <= 0) continue;
-      const Eigen::Vector3d dir_l = (l.p1_m - l.p0_m) / len_l;
-      if (std::abs(dir_l.dot(dir_s)) < cos_max) continue;
-      if (point_line_distance(s.p0_m, l.p0_m, dir_l) > cfg.short_max_offset_m ||
-          point_line_distance(s.p1_m, l.p0_m, dir_l) > cfg.short_max_offset_m)
-        continue;
-      // The gap between the two along the line: from the long line's
-      // extent [0, len_l] to the short one's nearer end (0 when they overlap).
-      const double t0 = (s.p0_m - l.p0_m).dot(dir_l), t1 = (s.p1_m - l.p0_m).dot(dir_l);
-      const double gap = std::max({0.0, std::min(t0, t1) - len_l, -std::max(t0, t1)});
-      if (gap > cfg.short_max_gap_m) continue;
-      kept.push_back(s);
-      break;
-    }
+    double t_lo = 0, t_hi = 0;
+    for (const Segment3D& l : lines)
+      if (segment_length_m(l) > 0 && on_line_of(s, l, cos_max, cfg.short_max_offset_m, cfg.short_max_gap_m, &t_lo, &t_hi)) {
+        kept.push_back(s);
+        break;
+      }
   }
   return kept;
 }
-
-namespace {
-
-double segment_length_m(const Segment3D& s) { return (s.p1_m - s.p0_m).norm(); }
-
-}  // namespace
 
 std::vector<Segment3D> merge_similar_3d(std::vector<Segment3D> segs, const Hough3DConfig& cfg) {
   std::sort(segs.begin(), segs.end(),
@@ -321,17 +326,11 @@ std::vector<Segment3D> merge_similar_3d(std::vector<Segment3D> segs, const Hough
   const double cos_merge = std::cos(cfg.merge_angle_rad);
   for (const auto& s : segs) {
     bool merged = false;
-    const Eigen::Vector3d dir_s = (s.p1_m - s.p0_m).normalized();
     for (auto& k : kept) {
+      double t_lo = 0, t_hi = 0;
+      if (!on_line_of(s, k, cos_merge, cfg.merge_dist_m, cfg.max_gap_m, &t_lo, &t_hi)) continue;  // or collinear but apart
       const double len_k = segment_length_m(k);
       const Eigen::Vector3d dir_k = (k.p1_m - k.p0_m) / len_k;
-      if (std::abs(dir_k.dot(dir_s)) < cos_merge) continue;
-      if (point_line_distance(s.p0_m, k.p0_m, dir_k) > cfg.merge_dist_m ||
-          point_line_distance(s.p1_m, k.p0_m, dir_k) > cfg.merge_dist_m)
-        continue;
-      const double t0 = (s.p0_m - k.p0_m).dot(dir_k), t1 = (s.p1_m - k.p0_m).dot(dir_k);
-      const double t_lo = std::min(t0, t1), t_hi = std::max(t0, t1);
-      if (t_hi < -cfg.max_gap_m || t_lo > len_k + cfg.max_gap_m) continue;  // collinear but apart
       const Eigen::Vector3d o_cam = k.p0_m;
       k.p0_m = o_cam + std::min(0.0, t_lo) * dir_k;
       k.p1_m = o_cam + std::max(len_k, t_hi) * dir_k;
