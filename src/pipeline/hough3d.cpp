@@ -328,7 +328,7 @@ std::vector<Segment3D> merge_similar_3d(std::vector<Segment3D> segs, const Hough
     bool merged = false;
     for (auto& k : kept) {
       double t_lo = 0, t_hi = 0;
-      if (!on_line_of(s, k, cos_merge, cfg.merge_dist_m, cfg.max_gap_m, &t_lo, &t_hi)) continue;  // or collinear but apart
+      if (!on_line_of(s, k, cos_merge, cfg.merge_dist_m, cfg.max_gap_m, &t_lo, &t_hi)) continue;  // not on its line, or apart along it
       const double len_k = segment_length_m(k);
       const Eigen::Vector3d dir_k = (k.p1_m - k.p0_m) / len_k;
       const Eigen::Vector3d o_cam = k.p0_m;
