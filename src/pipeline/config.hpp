@@ -256,6 +256,13 @@ struct FruitSegmentationConfig {
   // frame (leaves, sky, other fruit). 0: the whole frame, as the automatic
   // search (the printed rule: one histogram per image).
   double request_window_diameters = 3.0;
+  // A requested pixel that no fruit of the frame search holds is searched in
+  // that window before a neighbour within one radius is taken: the fruit
+  // that holds the pixel is the one named. false: the frame's nearest first.
+  bool request_contained_first = true;
+  // With it, a fruit-sized sphere in the depth at the pixel (request_sphere)
+  // also comes before a neighbour beside the pixel.
+  bool request_sphere_first = true;
   FruitSplitConfig split;
   FruitShapeConfig shape;
   RequestSphereConfig request_sphere;

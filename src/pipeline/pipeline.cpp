@@ -288,16 +288,23 @@ void weight_by_branches(std::vector<RankedCandidate>& ranked, const std::vector<
       c.score *= tc.branch_weight;
 }
 
-// Requested target: the candidate whose visible mask contains the pixel,
-// else the one whose mask comes nearest, if within one expected fruit
-// radius at that candidate's depth; nullptr when none does.
-const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, const Eigen::Vector2d& px,
-                                  const Frame& f, const PipelineConfig& cfg) {
+// Requested target: the candidate whose visible mask contains the pixel;
+// nullptr when none does.
+const FruitBlob* containing_target(const std::vector<FruitBlob>& candidates, const Eigen::Vector2d& px) {
   const cv::Point p(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
-  const FruitBlob* nearest = nullptr;
-  double nearest_ratio = 1.0;  // distance / expected radius; must stay <= 1
-  for (const auto& c : candidates) {
+  for (const auto& c : candidates)
     if (p.inside(cv::Rect(0, 0, c.mask.cols, c.mask.rows)) && c.mask.at<uchar>(p)) return &c;
+  return nullptr;
+}
+
+// Requested target no candidate contains: the one whose mask comes nearest,
+// if within one expected fruit radius at that candidate's depth; nullptr
+// when none does. `ratio` (distance / expected radius) starts at the bound a
+// nearer candidate of another search must beat.
+const FruitBlob* nearest_target(const std::vector<FruitBlob>& candidates, const Eigen::Vector2d& px,
+                                const Frame& f, const PipelineConfig& cfg, double& ratio) {
+  const FruitBlob* nearest = nullptr;
+  for (const auto& c : candidates) {
     const double radius_px = 0.5 * profile_for(cfg.fruit, c.type).diameter_m * f.K.fx / c.depth_median_m;
     std::vector<cv::Point> pts;
     cv::findNonZero(c.mask(c.bbox), pts);
@@ -306,10 +313,61 @@ const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, cons
       const double dx = q.x + c.bbox.x - px.x(), dy = q.y + c.bbox.y - px.y();
       d2 = std::min(d2, dx * dx + dy * dy);
     }
-    const double ratio = std::sqrt(d2) / radius_px;
-    if (ratio <= nearest_ratio) nearest = &c, nearest_ratio = ratio;
+    const double r = std::sqrt(d2) / radius_px;
+    if (r <= ratio) nearest = &c, ratio = r;
   }
   return nearest;
+}
+
+const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, const Eigen::Vector2d& px,
+                                  const Frame& f, const PipelineConfig& cfg) {
+  if (const FruitBlob* c = containing_target(candidates, px)) return c;
+  double ratio = 1.0;
+  return nearest_target(candidates, px, f, cfg, ratio);
+}
+
+// A requested target that no fruit of the frame search holds
+// (docs/method.md, "Target choice", a named pixel). With
+// fruit.request_contained_first, a fruit that holds the pixel comes first:
+// one of the window's search, then a fruit-sized sphere in the depth there,
+// and only then the nearest fruit of either search within one radius.
+// Without it, the frame's nearest, then the window's, then the sphere.
+// `candidates` becomes the search the target comes from.
+const FruitBlob* request_beyond_frame(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
+                                      const PipelineConfig& cfg, std::optional<FruitType> type, int max_candidates) {
+  const Eigen::Vector2d& px = *cfg.target_px;
+  const cv::Point2d p(px.x(), px.y());
+  const bool contained_first = cfg.fruit.request_contained_first;
+  const FruitBlob* blob = nullptr;
+  std::vector<FruitBlob> near;
+  if (cfg.fruit.request_window_diameters > 0) near = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type, p, max_candidates);
+  if (!contained_first) {
+    if (cfg.fruit.request_window_diameters > 0) candidates = std::move(near);
+    if ((blob = requested_target(candidates, px, f, cfg))) return blob;
+  } else if (containing_target(near, px)) {
+    candidates = std::move(near);
+    return containing_target(candidates, px);
+  }
+  auto sphere = [&]() -> const FruitBlob* {
+    std::optional<FruitBlob> b = fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type, p);
+    if (!b) return nullptr;
+    candidates.push_back(std::move(*b));
+    return &candidates.back();
+  };
+  if (!contained_first) return sphere();
+  if (cfg.fruit.request_sphere_first)
+    if ((blob = sphere())) return blob;
+  // Neither search holds the pixel: the nearest fruit of either.
+  double ratio = 1.0;
+  const FruitBlob* from_frame = nearest_target(candidates, px, f, cfg, ratio);
+  const double frame_ratio = ratio;
+  if (nearest_target(near, px, f, cfg, ratio)) {
+    candidates = std::move(near);
+    ratio = frame_ratio;
+    return nearest_target(candidates, px, f, cfg, ratio);
+  }
+  if (from_frame) return from_frame;
+  return cfg.fruit.request_sphere_first ? nullptr : sphere();
 }
 
 // The central window of `share` of the frame's width and height
@@ -448,7 +506,10 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   std::optional<FruitEstimate> analysed;  // the full analysis of blob, when done in the choice
   bool lines_found = false;               // the frame's lines are in r.lines already
   if (cfg.target_px) {
-    blob = requested_target(candidates, *cfg.target_px, f, cfg);
+    // A fruit of the window search that holds the pixel comes before a
+    // neighbour of the frame search beside it (fruit.request_contained_first).
+    blob = cfg.fruit.request_contained_first ? containing_target(candidates, *cfg.target_px)
+                                             : requested_target(candidates, *cfg.target_px, f, cfg);
   } else if (candidates.size() == 1) {
     blob = &candidates.front();
   } else if (!candidates.empty()) {
@@ -471,19 +532,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
       }
     }
   }
-  if (cfg.target_px && !blob && cfg.fruit.request_window_diameters > 0) {
-    candidates = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type,
-                                    cv::Point2d(cfg.target_px->x(), cfg.target_px->y()), max_candidates);
-    blob = requested_target(candidates, *cfg.target_px, f, cfg);
-  }
-  if (cfg.target_px && !blob) {
-    // No colour search finds it: a fruit-sized sphere in the depth there.
-    if (std::optional<FruitBlob> b = fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type,
-                                                     cv::Point2d(cfg.target_px->x(), cfg.target_px->y()))) {
-      candidates.push_back(std::move(*b));
-      blob = &candidates.back();
-    }
-  }
+  if (cfg.target_px && !blob) blob = request_beyond_frame(candidates, hsv, f, cfg, type, max_candidates);
   if (cfg.target_px && !blob && cfg.fruit.depthless_fallback) {
     candidates = segment_fruit_without_depth(hsv, f, cfg, type, kMaxRequestCandidates);
     blob = requested_target(candidates, *cfg.target_px, f, cfg);

@@ -24,7 +24,8 @@ const cv::Vec3b kLeafYellowGreen{40, 150, 120};  // a leaf of nearly the same hu
 // A green apple of radius 36 mm at pixel (u, v), depth z, behind two leaves
 // of its hue that cross it (its visible part is far from convex), with
 // leaves beside it and stereo-like depth noise.
-Rendered apple_behind_leaves(const Intrinsics& K, double u, double v, double z) {
+Rendered apple_behind_leaves(const Intrinsics& K, double u, double v, double z,
+                             const std::vector<Ellipsoid>& more = {}) {
   RayScene s;
   s.K = K;
   s.background_z = 2.0;
@@ -34,6 +35,7 @@ Rendered apple_behind_leaves(const Intrinsics& K, double u, double v, double z) 
   s.ellipsoids.push_back({c + Eigen::Vector3d(0.015, 0.02, -0.06), {0.012, 0.05, 0.0015}, kLeafYellowGreen});
   s.ellipsoids.push_back({c + Eigen::Vector3d(-0.10, 0.03, 0.02), {0.045, 0.022, 0.0015}, kLeafYellowGreen});
   s.ellipsoids.push_back({c + Eigen::Vector3d(0.10, -0.04, 0.04), {0.022, 0.045, 0.0015}, kLeafYellowGreen});
+  s.ellipsoids.insert(s.ellipsoids.end(), more.begin(), more.end());
   Rendered r = render(s);
   std::mt19937 rng(7);
   add_depth_noise(r.frame.depth_m, rng, 0.002);
@@ -111,6 +113,31 @@ TEST_CASE("the pipeline falls back on the depth sphere at a named pixel, or at t
   CHECK(std::abs(d - 0.072) / 0.072 <= 0.10);
   cfg.fruit.request_sphere.enabled = false;
   CHECK(run_pipeline(r.frame, cfg, ellipse).status == Status::NoFruit);
+}
+
+TEST_CASE("a named pixel on a fruit only the depth finds gives that fruit, not the colour-found neighbour beside it",
+          "[fruit][target]") {
+  const Intrinsics K = centred_camera(640, 480, 615.0);
+  // A red apple in front of the green one, its visible part 17 px from the
+  // named pixel (within one expected radius, 33 px at its depth).
+  const Ellipsoid red{backproject(K, 380, 236, 0.66), {0.036, 0.036, 0.036}, cv::Vec3b(40, 35, 190)};
+  const Rendered r = apple_behind_leaves(K, 330, 236, 0.7, {red});
+  const cv::Mat green_apple = r.ids == 0, red_apple = r.ids == 5;
+  PipelineConfig cfg;
+  cfg.fruit.green_cultivars = false;  // the ripe colours only: no colour search sees the green apple
+  cfg.target_px = Eigen::Vector2d(330, 236);
+  const EllipseCompletion ellipse(cfg.ellipse);
+  const PipelineResult named = run_pipeline(r.frame, cfg, ellipse);
+  REQUIRE(named.fruit.has_value());
+  CHECK(share_on(named.fruit->mask_visible, green_apple) >= 0.95);
+  // The former order: the colour-found neighbour within one radius first.
+  for (int restore = 0; restore < 2; ++restore) {
+    PipelineConfig old = cfg;
+    (restore == 0 ? old.fruit.request_sphere_first : old.fruit.request_contained_first) = false;
+    const PipelineResult beside = run_pipeline(r.frame, old, ellipse);
+    REQUIRE(beside.fruit.has_value());
+    CHECK(share_on(beside.fruit->mask_visible, red_apple) >= 0.9);
+  }
 }
 
 TEST_CASE("the depth sphere search copes with no depth, a corner pixel, a tiny image and a huge window", "[fruit][target]") {
