@@ -54,6 +54,10 @@ template <class F> void visit(SurfaceGrowConfig& c, F&& f) {
   f("tolerance_radii", c.tolerance_radii); f("noise_per_m2", c.noise_per_m2); f("noise_sigmas", c.noise_sigmas);
   f("max_points", c.max_points); f("min_points", c.min_points); f("edge_radii", c.edge_radii);
 }
+template <class F> void visit(AppendageConfig& c, F&& f) {
+  f("disc_diameters", c.disc_diameters); f("min_kept_share", c.min_kept_share);
+  f("corner_reach_radii", c.corner_reach_radii); f("max_outside_share", c.max_outside_share);
+}
 template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("apple", c.apple); f("lemon", c.lemon); f("orange", c.orange);
   f("apple_green", c.apple_green); f("lemon_green", c.lemon_green); f("orange_green", c.orange_green);
@@ -73,7 +77,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("request_window_diameters", c.request_window_diameters);
   f("request_contained_first", c.request_contained_first); f("request_sphere_first", c.request_sphere_first);
   f("split", c.split); f("shape", c.shape); f("request_sphere", c.request_sphere);
-  f("surface_grow", c.surface_grow);
+  f("surface_grow", c.surface_grow); f("appendages", c.appendages);
   f("depthless_fallback", c.depthless_fallback);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {

@@ -66,6 +66,19 @@ struct SurfaceGrowConfig {
   double edge_radii = 0.15;  // readings this near M's edge (in expected radii) stay out of the fit
 };
 
+// Thin appendages of the visible fruit (fruit_appendages.hpp): an opening
+// with a disc of disc_diameters of the expected diameter at the fruit's
+// depth, kept when at least min_kept_share of M survives; M's pixels within
+// corner_reach_radii of the disc's radius of the opened body stay.
+struct AppendageConfig {
+  double disc_diameters = 0.3;  // 0: no pruning
+  double min_kept_share = 0.6;
+  double corner_reach_radii = 0.5;
+  // A thin piece stays unless more than this share of it lies beyond the
+  // largest plausible fruit radius of the body's centre (negative: every thin piece goes).
+  double max_outside_share = 0.1;
+};
+
 // Sec. IV-A, partial fruit segmentation in HSV. OpenCV's HSV ranges: H in
 // [0, 180), S and V in [0, 255]. The hue window of a profile bounds where the
 // histogram peak is searched; the final thresholds come from the histogram
@@ -267,6 +280,7 @@ struct FruitSegmentationConfig {
   FruitShapeConfig shape;
   RequestSphereConfig request_sphere;
   SurfaceGrowConfig surface_grow;
+  AppendageConfig appendages;
 };
 
 // Eq. (crop) and the map r: a square ROI centred on the segmented fruit.

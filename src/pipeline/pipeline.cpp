@@ -13,6 +13,7 @@
 #include "pipeline/branch_depth.hpp"
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
+#include "pipeline/fruit_appendages.hpp"
 #include "pipeline/fruit_at_pixel.hpp"
 #include "pipeline/fruit_segmentation.hpp"
 #include "pipeline/fruit_surface_grow.hpp"
@@ -499,9 +500,15 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   // kept here so that blob may point at it.
   std::list<FruitBlob> grown;
   auto grown_on_surface = [&](const FruitBlob* b) {
-    if (!cfg.fruit.surface_grow.enabled) return b;
-    grown.push_back(grow_on_surface(*b, f.depth_m, f.K, cfg.fruit, candidates, cfg.fruit.surface_grow));
-    return static_cast<const FruitBlob*>(&grown.back());
+    if (cfg.fruit.surface_grow.enabled) {
+      grown.push_back(grow_on_surface(*b, f.depth_m, f.K, cfg.fruit, candidates, cfg.fruit.surface_grow));
+      b = &grown.back();
+    }
+    if (cfg.fruit.appendages.disc_diameters > 0) {
+      grown.push_back(prune_appendages(*b, f.K, cfg.fruit, cfg.fruit.appendages));
+      b = &grown.back();
+    }
+    return b;
   };
   std::optional<FruitEstimate> analysed;  // the full analysis of blob, when done in the choice
   bool lines_found = false;               // the frame's lines are in r.lines already
