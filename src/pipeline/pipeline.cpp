@@ -328,7 +328,7 @@ const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, cons
 }
 
 // A requested target that no fruit of the frame search holds
-// (docs/method.md, "Target choice", a named pixel). With
+// (docs/method.md, "A fruit found at the named pixel", the order). With
 // fruit.request_contained_first, a fruit that holds the pixel comes first:
 // one of the window's search, then a fruit-sized sphere in the depth there,
 // and only then the nearest fruit of either search within one radius.
