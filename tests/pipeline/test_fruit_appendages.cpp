@@ -22,11 +22,6 @@ const cv::Vec3b kOrange{20, 120, 230};
 const cv::Vec3b kLightBark{30, 110, 200};  // orange-brown bark: inside the orange window (hue ~15)
 const cv::Vec3b kLeaf{40, 90, 40};
 
-double share_on(const cv::Mat& mask, const cv::Mat& truth) {
-  const double n = cv::countNonZero(mask);
-  return n > 0 ? cv::countNonZero(mask & truth) / n : 0.0;
-}
-
 }  // namespace
 
 TEST_CASE("a bark-coloured branch across a fruit is cut off its visible part, and its box is the fruit's",
