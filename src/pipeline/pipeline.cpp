@@ -327,48 +327,60 @@ const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, cons
   return nearest_target(candidates, px, f, cfg, ratio);
 }
 
-// A requested target that no fruit of the frame search holds
-// (docs/method.md, "A fruit found at the named pixel", the order). With
-// fruit.request_contained_first, a fruit that holds the pixel comes first:
-// one of the window's search, then a fruit-sized sphere in the depth there,
-// and only then the nearest fruit of either search within one radius.
-// Without it, the frame's nearest, then the window's, then the sphere.
-// `candidates` becomes the search the target comes from.
-const FruitBlob* request_beyond_frame(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
-                                      const PipelineConfig& cfg, std::optional<FruitType> type, int max_candidates) {
-  const Eigen::Vector2d& px = *cfg.target_px;
-  const cv::Point2d p(px.x(), px.y());
-  const bool contained_first = cfg.fruit.request_contained_first;
-  const FruitBlob* blob = nullptr;
-  std::vector<FruitBlob> near;
-  if (cfg.fruit.request_window_diameters > 0) near = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type, p, max_candidates);
-  if (!contained_first) {
-    if (cfg.fruit.request_window_diameters > 0) candidates = std::move(near);
-    if ((blob = requested_target(candidates, px, f, cfg))) return blob;
-  } else if (containing_target(near, px)) {
-    candidates = std::move(near);
-    return containing_target(candidates, px);
+// The fruit-sized sphere in the depth whose disc holds the requested pixel
+// (fruit_at_pixel.hpp), appended to `candidates`; nullptr when none fits.
+const FruitBlob* sphere_at_request(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
+                                   const PipelineConfig& cfg, std::optional<FruitType> type) {
+  std::optional<FruitBlob> b =
+      fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type, cv::Point2d(cfg.target_px->x(), cfg.target_px->y()));
+  if (!b) return nullptr;
+  candidates.push_back(std::move(*b));
+  return &candidates.back();
+}
+
+// A requested target that no fruit of the frame search holds, in the former
+// order (fruit.request_contained_first = false): the frame's nearest within
+// one radius was tried already; then the window search's fruit at or nearest
+// the pixel, then the sphere. `candidates` becomes the search the target
+// comes from.
+const FruitBlob* request_nearest_first(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
+                                       const PipelineConfig& cfg, std::optional<FruitType> type, int max_candidates) {
+  if (cfg.fruit.request_window_diameters > 0) {
+    candidates = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type,
+                                    cv::Point2d(cfg.target_px->x(), cfg.target_px->y()), max_candidates);
+    if (const FruitBlob* b = requested_target(candidates, *cfg.target_px, f, cfg)) return b;
   }
-  auto sphere = [&]() -> const FruitBlob* {
-    std::optional<FruitBlob> b = fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type, p);
-    if (!b) return nullptr;
-    candidates.push_back(std::move(*b));
-    return &candidates.back();
+  return sphere_at_request(candidates, hsv, f, cfg, type);
+}
+
+// A requested target that no fruit of the frame search holds
+// (docs/method.md, "A fruit found at the named pixel", the order): a fruit
+// that holds the pixel comes first, one of the window's search, then
+// (fruit.request_sphere_first) the sphere; only then the nearest fruit of
+// either search within one radius, and the sphere when it was not first.
+// `candidates` becomes the search the target comes from.
+const FruitBlob* request_contained_first(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
+                                         const PipelineConfig& cfg, std::optional<FruitType> type,
+                                         int max_candidates) {
+  const Eigen::Vector2d& px = *cfg.target_px;
+  std::vector<FruitBlob> near;
+  if (cfg.fruit.request_window_diameters > 0)
+    near = segment_fruit_near(hsv, f.depth_m, f.K, cfg.fruit, type, cv::Point2d(px.x(), px.y()), max_candidates);
+  auto from_window = [&](const FruitBlob* b) {
+    const size_t i = static_cast<size_t>(b - near.data());
+    candidates = std::move(near);
+    return &candidates[i];
   };
-  if (!contained_first) return sphere();
+  if (const FruitBlob* b = containing_target(near, px)) return from_window(b);
   if (cfg.fruit.request_sphere_first)
-    if ((blob = sphere())) return blob;
-  // Neither search holds the pixel: the nearest fruit of either.
+    if (const FruitBlob* b = sphere_at_request(candidates, hsv, f, cfg, type)) return b;
+  // Neither search holds the pixel: the nearest fruit of either (a tie goes
+  // to the window's).
   double ratio = 1.0;
   const FruitBlob* from_frame = nearest_target(candidates, px, f, cfg, ratio);
-  const double frame_ratio = ratio;
-  if (nearest_target(near, px, f, cfg, ratio)) {
-    candidates = std::move(near);
-    ratio = frame_ratio;
-    return nearest_target(candidates, px, f, cfg, ratio);
-  }
+  if (const FruitBlob* b = nearest_target(near, px, f, cfg, ratio)) return from_window(b);
   if (from_frame) return from_frame;
-  return cfg.fruit.request_sphere_first ? nullptr : sphere();
+  return cfg.fruit.request_sphere_first ? nullptr : sphere_at_request(candidates, hsv, f, cfg, type);
 }
 
 // The central window of `share` of the frame's width and height
@@ -496,10 +508,11 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob = nullptr;
-  // The target's mask grown on its surface in the depth (fruit.surface_grow),
-  // kept here so that blob may point at it.
+  // The target's mask grown on its surface in the depth (fruit.surface_grow)
+  // and cut of its thin appendages (fruit.appendages), kept here so that
+  // blob may point at it.
   std::list<FruitBlob> grown;
-  auto grown_on_surface = [&](const FruitBlob* b) {
+  auto refined_mask = [&](const FruitBlob* b) {
     if (cfg.fruit.surface_grow.enabled) {
       grown.push_back(grow_on_surface(*b, f.depth_m, f.K, cfg.fruit, candidates, cfg.fruit.surface_grow));
       b = &grown.back();
@@ -527,7 +540,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     if (cfg.target.branch_weight != 1.0 && !cfg.target.occluded_first) {
       // The lines, found exactly as for the best-ranked fruit, may move the
       // choice to a fruit a branch hides (step 5).
-      blob = grown_on_surface(blob);
+      blob = refined_mask(blob);
       analysed = analyse_fruit(*blob, f, cfg, completion);
       if (analysed->occluded || cfg.always_detect_lines) {
         detect_lines(r, hsv, f, branch_exclusion(*blob, candidates, f, cfg),
@@ -539,7 +552,9 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
       }
     }
   }
-  if (cfg.target_px && !blob) blob = request_beyond_frame(candidates, hsv, f, cfg, type, max_candidates);
+  if (cfg.target_px && !blob)
+    blob = cfg.fruit.request_contained_first ? request_contained_first(candidates, hsv, f, cfg, type, max_candidates)
+                                             : request_nearest_first(candidates, hsv, f, cfg, type, max_candidates);
   if (cfg.target_px && !blob && cfg.fruit.depthless_fallback) {
     candidates = segment_fruit_without_depth(hsv, f, cfg, type, kMaxRequestCandidates);
     blob = requested_target(candidates, *cfg.target_px, f, cfg);
@@ -551,7 +566,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     clock.finish();
     return r;
   }
-  if (!analysed) blob = grown_on_surface(blob);
+  if (!analysed) blob = refined_mask(blob);
   const FruitEstimate fruit = analysed ? *analysed : analyse_fruit(*blob, f, cfg, completion);
   clock.lap("completion_view_gradient");
   r.fruit = fruit;
