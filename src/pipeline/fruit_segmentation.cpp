@@ -83,15 +83,19 @@ OtsuSplit otsu_split(const double (&hist)[256]) {
 namespace {
 
 // Histogram of hue over the pixels coloured enough to be fruit of profile p.
+// Integer counts in four interleaved tables, folded at the end: runs of one
+// hue (a fruit, the sky) would otherwise stall on the same counter.
 void hue_histogram(const cv::Mat& hsv, const FruitProfile& p, double (&hist)[180]) {
-  std::fill(std::begin(hist), std::end(hist), 0.0);
   const uchar smin = static_cast<uchar>(std::clamp(p.sat_min, 0.0, 255.0));
   const uchar vmin = static_cast<uchar>(std::clamp(p.val_min, 0.0, 255.0));
+  int counts[4][256] = {};
   for (int r = 0; r < hsv.rows; ++r) {
     const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
     for (int c = 0; c < hsv.cols; ++c)
-      if (row[c][1] >= smin && row[c][2] >= vmin) hist[row[c][0] % 180] += 1.0;
+      counts[c & 3][row[c][0]] += int(row[c][1] >= smin) & int(row[c][2] >= vmin);
   }
+  std::fill(std::begin(hist), std::end(hist), 0.0);
+  for (int h = 0; h < 256; ++h) hist[h % 180] += counts[0][h] + counts[1][h] + counts[2][h] + counts[3][h];
 }
 
 }  // namespace
@@ -123,13 +127,17 @@ std::optional<HueBand> derive_hue_band(const cv::Mat& hsv, const FruitProfile& p
   // split into two well-separated saturation modes (fruit against bark or
   // dry leaves of a similar hue), Otsu's threshold between them; otherwise a
   // fraction of their median. Floored by the profile either way.
-  double shist[256] = {0};
-  double n = 0;
+  uchar in_band[256];
+  for (int h = 0; h < 256; ++h) in_band[h] = hue_in(h, band.lo, band.hi);
+  int scount[256] = {};
   for (int r = 0; r < hsv.rows; ++r) {
     const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(r);
     for (int c = 0; c < hsv.cols; ++c)
-      if (row[c][1] >= smin && row[c][2] >= vmin && hue_in(row[c][0], band.lo, band.hi)) shist[row[c][1]] += 1, n += 1;
+      scount[row[c][1]] += in_band[row[c][0]] & int(row[c][1] >= smin) & int(row[c][2] >= vmin);
   }
+  double shist[256];
+  double n = 0;
+  for (int x = 0; x < 256; ++x) shist[x] = scount[x], n += scount[x];
   double thr = cfg.adaptive_sat_fraction * histogram_median(shist, n);
   const OtsuSplit split = otsu_split(shist);
   if (split.mean_hi - split.mean_lo > cfg.otsu_min_mode_gap && split.count_hi > cfg.otsu_min_upper_share * n)
@@ -195,13 +203,15 @@ cv::Mat band_mask(const cv::Mat& hsv, const HueBand& band) {
   cv::Mat m(hsv.size(), CV_8UC1);
   const uchar smin = static_cast<uchar>(std::clamp(band.sat_min, 0.0, 255.0));
   const uchar vmin = static_cast<uchar>(std::clamp(band.val_min, 0.0, 255.0));
-  uchar lut[180];
-  for (int h = 0; h < 180; ++h) lut[h] = hue_in(h, band.lo, band.hi) ? 255 : 0;
+  // Indexed by the 8-bit hue itself (wrapped as OpenCV's 0..179 hues are),
+  // and without branches, so that the loop is one table read and two compares.
+  uchar lut[256];
+  for (int h = 0; h < 256; ++h) lut[h] = hue_in(h % 180, band.lo, band.hi) ? 255 : 0;
   for (int r = 0; r < hsv.rows; ++r) {
-    const cv::Vec3b* in = hsv.ptr<cv::Vec3b>(r);
+    const uchar* in = hsv.ptr<uchar>(r);
     uchar* out = m.ptr<uchar>(r);
-    for (int c = 0; c < hsv.cols; ++c)
-      out[c] = (in[c][1] >= smin && in[c][2] >= vmin) ? lut[in[c][0] % 180] : 0;
+    for (int c = 0; c < hsv.cols; ++c, in += 3)
+      out[c] = lut[in[0]] & static_cast<uchar>(-int(in[1] >= smin)) & static_cast<uchar>(-int(in[2] >= vmin));
   }
   return m;
 }
