@@ -352,6 +352,20 @@ void run_scenes(std::vector<Work>& work, const BenchOptions& opt, const std::vec
   WorstFailures worst(opt.report_failure_cards);
 
   const auto t_par = Clock::now();
+  if (jobs == 1) {
+    // One scene at a time and nothing beside it: the pipeline's stage
+    // timings are then its own, not shared with the VTK work of the scene
+    // before (README, "Speed").
+    for (Work& w : work) {
+      process_scene(w, opt, est, dataset_scenes);
+      finish_scene(w, opt, push_sim, dataset_scenes, worst, times);
+      if (++finished % kTrimEveryScenes == 0) release_free_heap_pages();
+      progress.tick();
+    }
+    times.parallel_wall = seconds_since(t_par);
+    progress.finish();
+    return;
+  }
   std::thread worker([&] {
     try {
       tbb::task_arena arena(jobs);
