@@ -105,7 +105,7 @@ template <class F> void visit(BranchSegmentationConfig& c, F&& f) {
   f("sat_max", c.sat_max); f("val_min", c.val_min); f("val_max", c.val_max);
   f("leaf_hue_lo", c.leaf_hue_lo); f("leaf_hue_hi", c.leaf_hue_hi); f("leaf_sat_min", c.leaf_sat_min);
   f("max_depth_behind_fruit_m", c.max_depth_behind_fruit_m); f("open_kernel_px", c.open_kernel_px);
-  f("fruit_min_inscribed_diameters", c.fruit_min_inscribed_diameters);
+  f("fruit_min_inscribed_diameters", c.fruit_min_inscribed_diameters); f("work_focal_px", c.work_focal_px);
 }
 template <class F> void visit(BranchDepthConfig& c, F&& f) {
   f("enabled", c.enabled); f("offset_near_m", c.offset_near_m); f("offset_far_m", c.offset_far_m);

@@ -376,6 +376,13 @@ struct BranchSegmentationConfig {
   // hold light-brown bark, whose blobs along a branch are thin. 0: every
   // candidate is kept out.
   double fruit_min_inscribed_diameters = 0.4;
+  // The branch stages (this segmentation, the depth ridges, both Hough
+  // transforms, the line checks) run on the frame scaled down to this mean
+  // focal length when its own is longer (docs/method.md, "Branches at a
+  // working resolution"): their thresholds were measured at a D435's 640x480
+  // (615 px), and a 1920x1080 frame (917 px) only adds work. 0: the frame's
+  // full resolution.
+  double work_focal_px = 620;
 };
 
 // Branch pixels from depth geometry beside the colour rule (branch_depth.hpp;

@@ -25,6 +25,7 @@
 #include "pipeline/roi.hpp"
 #include "pipeline/view_frustum.hpp"
 #include "pipeline/view_gradient.hpp"
+#include "pipeline/working_resolution.hpp"
 
 namespace pushview {
 namespace {
@@ -74,8 +75,8 @@ cv::Mat occluder_mask(const cv::Mat& depth_roi, const cv::Mat& visible_roi, cons
   return occ;
 }
 
-void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const cv::Mat& fruit_mask, double max_depth,
-                  const PipelineConfig& cfg, StageClock& clock) {
+void detect_lines_at(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const cv::Mat& fruit_mask, double max_depth,
+                     const PipelineConfig& cfg, StageClock& clock) {
   // The branch geometry and the 3D lines read the depth through
   // depth_for_branches (a 5x5 median against speckle); the frame stays as read.
   const cv::Mat depth_m = cfg.branch_depth.enabled ? depth_for_branches(f.depth_m, cfg.branch_depth) : f.depth_m;
@@ -95,6 +96,24 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
   // Lines found on a surface, not standing in front of it, are no branch.
   r.lines = keep_lines_standing_out(r.lines, depth_m, f.K, cfg.line_support);
   clock.lap(cfg.line_estimator && cfg.line_estimator->name() != "hough3d" ? "lines_3d" : "hough3d");
+}
+
+// Sec. V-B and Algorithm 1 on the frame at its working resolution
+// (branch.work_focal_px; working_resolution.hpp); the 2D segments are
+// reported in the frame's own pixels, the 3D lines are metric either way.
+void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const cv::Mat& fruit_mask, double max_depth,
+                  const PipelineConfig& cfg, StageClock& clock) {
+  // Never narrower than the width the 2D Hough's pixel lengths are set for:
+  // below it the pixel grid, not the focal length, limits what it finds.
+  const double scale = std::max(working_scale(f.K, cfg.branch.work_focal_px),
+                                cfg.hough2d.reference_width_px / std::max(1, f.bgr.cols));
+  if (scale >= 1.0) return detect_lines_at(r, hsv, f, fruit_mask, max_depth, cfg, clock);
+  const Frame fw = frame_at_scale(f, scale);
+  cv::Mat hsv_w;
+  cv::cvtColor(fw.bgr, hsv_w, cv::COLOR_BGR2HSV);
+  const size_t first = r.lines_2d.size();
+  detect_lines_at(r, hsv_w, fw, mask_at_size(fruit_mask, fw.bgr.size()), max_depth, cfg, clock);
+  for (size_t i = first; i < r.lines_2d.size(); ++i) r.lines_2d[i] = segment_between(r.lines_2d[i], fw.K, f.K);
 }
 
 // The completed mask's extent as the camera sees it (docs/method.md, stage
