@@ -124,3 +124,34 @@ TEST_CASE("bench on a missing dataset is an input error", "[bench]") {
   EstimatorFactory make = [](const RunConfig& c) { return std::make_shared<VisibleOnly>(c.completion); };
   CHECK_THROWS_AS(run_bench(opt, make, nullptr), InputError);
 }
+
+// One job runs the scenes one at a time on the calling thread (its stage
+// timings are then the pipeline's alone); the scores are those of two jobs.
+TEST_CASE("bench with one job scores every scene as two jobs do, failures included", "[bench]") {
+  const fs::path root = make_dataset();
+  EstimatorFactory make = [](const RunConfig& c) { return std::make_shared<VisibleOnly>(c.completion); };
+  auto run_with = [&](int jobs) {
+    BenchOptions opt;
+    opt.scenes_dir = (root / "scenes").string();
+    opt.out_dir = (root / ("out_jobs" + std::to_string(jobs))).string();
+    opt.jobs = jobs;
+    opt.progress = false;
+    opt.config.completion = "ellipse";
+    return run_bench(opt, make, nullptr);
+  };
+  const BenchRun one = run_with(1), two = run_with(2);
+  REQUIRE(one.scenes.size() == 3);
+  REQUIRE(two.scenes.size() == 3);
+  CHECK(one.summary.scenes == 2);
+  for (size_t i = 0; i < 3; ++i) {
+    INFO(one.scenes[i].id);
+    CHECK(one.scenes[i].id == two.scenes[i].id);
+    CHECK(one.scenes[i].scored == two.scenes[i].scored);
+    CHECK(one.scenes[i].status == two.scenes[i].status);
+    CHECK(one.scenes[i].completion_iou == two.scenes[i].completion_iou);
+    CHECK(one.scenes[i].lines.recalled == two.scenes[i].lines.recalled);
+  }
+  for (const std::string& name : summary_metric_names())
+    CHECK(summary_value(one.summary, name) == summary_value(two.summary, name));
+  CHECK(fs::exists(root / "out_jobs1" / "metrics.json"));
+}
