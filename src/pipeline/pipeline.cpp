@@ -109,8 +109,10 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
                                 cfg.hough2d.reference_width_px / std::max(1, f.bgr.cols));
   if (scale >= 1.0) return detect_lines_at(r, hsv, f, fruit_mask, max_depth, cfg, clock);
   const Frame fw = frame_at_scale(f, scale);
+  // Only the printed colour-only rule reads this HSV frame; the fused rule
+  // converts the frame after its colour normalisation.
   cv::Mat hsv_w;
-  cv::cvtColor(fw.bgr, hsv_w, cv::COLOR_BGR2HSV);
+  if (!cfg.colour_constancy.enabled && !cfg.branch_depth.enabled) cv::cvtColor(fw.bgr, hsv_w, cv::COLOR_BGR2HSV);
   const size_t first = r.lines_2d.size();
   detect_lines_at(r, hsv_w, fw, mask_at_size(fruit_mask, fw.bgr.size()), max_depth, cfg, clock);
   for (size_t i = first; i < r.lines_2d.size(); ++i) r.lines_2d[i] = segment_between(r.lines_2d[i], fw.K, f.K);

@@ -23,8 +23,9 @@ using namespace pushview::testing;
 
 namespace {
 
-fs::path make_dataset() {
-  const fs::path root = fs::temp_directory_path() / "pushview_test_bench";
+// Each test case its own directory: ctest runs them in parallel.
+fs::path make_dataset(const std::string& name = "pushview_test_bench") {
+  const fs::path root = fs::temp_directory_path() / name;
   fs::remove_all(root);
   save_scene(drawn_scene("a_orange", 0), (root / "scenes" / "a_orange").string());
   save_scene(drawn_scene("b_orange", 20), (root / "scenes" / "b_orange").string());
@@ -128,7 +129,7 @@ TEST_CASE("bench on a missing dataset is an input error", "[bench]") {
 // One job runs the scenes one at a time on the calling thread (its stage
 // timings are then the pipeline's alone); the scores are those of two jobs.
 TEST_CASE("bench with one job scores every scene as two jobs do, failures included", "[bench]") {
-  const fs::path root = make_dataset();
+  const fs::path root = make_dataset("pushview_test_bench_jobs");
   EstimatorFactory make = [](const RunConfig& c) { return std::make_shared<VisibleOnly>(c.completion); };
   auto run_with = [&](int jobs) {
     BenchOptions opt;
