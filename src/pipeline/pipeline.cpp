@@ -75,15 +75,17 @@ cv::Mat occluder_mask(const cv::Mat& depth_roi, const cv::Mat& visible_roi, cons
   return occ;
 }
 
+// Colour (Sec. V-B, after colour constancy) fused with depth geometry
+// (branch_depth.hpp), or the printed colour-only rule on the HSV frame.
+bool fused_branch_rule(const PipelineConfig& cfg) { return cfg.colour_constancy.enabled || cfg.branch_depth.enabled; }
+
 void detect_lines_at(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const cv::Mat& fruit_mask, double max_depth,
                      const PipelineConfig& cfg, StageClock& clock) {
   // The branch geometry and the 3D lines read the depth through
   // depth_for_branches (a 5x5 median against speckle); the frame stays as read.
   const cv::Mat depth_m = cfg.branch_depth.enabled ? depth_for_branches(f.depth_m, cfg.branch_depth) : f.depth_m;
-  // Colour (Sec. V-B, after colour constancy) beside depth geometry
-  // (branch_depth.hpp); branch_depth.enabled = false: colour only.
   const cv::Mat branch =
-      cfg.colour_constancy.enabled || cfg.branch_depth.enabled
+      fused_branch_rule(cfg)
           ? segment_branches_fused(f.bgr, f.depth_m, depth_m, fruit_mask, f.K, max_depth, cfg.colour_constancy,
                                    cfg.branch, cfg.branch_depth)
           : segment_branches(hsv, f.depth_m, fruit_mask, max_depth, cfg.branch);
@@ -112,7 +114,7 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
   // Only the printed colour-only rule reads this HSV frame; the fused rule
   // converts the frame after its colour normalisation.
   cv::Mat hsv_w;
-  if (!cfg.colour_constancy.enabled && !cfg.branch_depth.enabled) cv::cvtColor(fw.bgr, hsv_w, cv::COLOR_BGR2HSV);
+  if (!fused_branch_rule(cfg)) cv::cvtColor(fw.bgr, hsv_w, cv::COLOR_BGR2HSV);
   const size_t first = r.lines_2d.size();
   detect_lines_at(r, hsv_w, fw, mask_at_size(fruit_mask, fw.bgr.size()), max_depth, cfg, clock);
   for (size_t i = first; i < r.lines_2d.size(); ++i) r.lines_2d[i] = segment_between(r.lines_2d[i], fw.K, f.K);

@@ -21,12 +21,6 @@ using namespace pushview::test;
 
 namespace {
 
-Intrinsics camera(int w, int h, double f) {
-  Intrinsics K;
-  K.width = w, K.height = h, K.fx = f, K.fy = f, K.cx = 0.5 * (w - 1), K.cy = 0.5 * (h - 1);
-  return K;
-}
-
 // Three bark branches and an orange in front of foliage, seen by K.
 RayScene small_tree(const Intrinsics& K) {
   const cv::Vec3b bark{70, 88, 108};
@@ -49,13 +43,13 @@ int recalled(const std::vector<Segment3D>& lines, const std::vector<Cylinder>& b
 }  // namespace
 
 TEST_CASE("the working scale brings a long focal length down and leaves a short one", "[working_resolution]") {
-  CHECK(working_scale(camera(640, 480, 615), 620) == 1.0);
-  CHECK(working_scale(camera(1920, 1080, 917), 620) == Approx(620.0 / 917.0));
-  CHECK(working_scale(camera(1920, 1080, 917), 0) == 1.0);  // 0: full resolution
+  CHECK(working_scale(centred_camera(640, 480, 615), 620) == 1.0);
+  CHECK(working_scale(centred_camera(1920, 1080, 917), 620) == Approx(620.0 / 917.0));
+  CHECK(working_scale(centred_camera(1920, 1080, 917), 0) == 1.0);  // 0: full resolution
 }
 
 TEST_CASE("a resized camera sees every point where the resized image shows it", "[working_resolution][property]") {
-  const Intrinsics K = camera(1920, 1080, 917);
+  const Intrinsics K = centred_camera(1920, 1080, 917);
   const Intrinsics Ks = intrinsics_at_size(K, cv::Size(1298, 730));
   const double sx = 1298.0 / 1920.0, sy = 730.0 / 1080.0;
   for (const Eigen::Vector3d& p : {Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(-0.4, 0.2, 0.9),
@@ -73,7 +67,7 @@ TEST_CASE("a resized camera sees every point where the resized image shows it", 
 
 TEST_CASE("the resized depth keeps its readings unmixed and its holes open", "[working_resolution]") {
   Frame f;
-  f.K = camera(200, 100, 400);
+  f.K = centred_camera(200, 100, 400);
   f.bgr = cv::Mat(100, 200, CV_8UC3, cv::Scalar(40, 80, 60));
   f.depth_m = cv::Mat(100, 200, CV_32FC1, cv::Scalar(1.5f));
   f.depth_m(cv::Rect(0, 0, 100, 100)).setTo(0.7f);  // a near surface beside a far one
@@ -103,7 +97,7 @@ TEST_CASE("a fruit mask stays set wherever a fruit pixel lay", "[working_resolut
 
 TEST_CASE("a frame at twice a D435's focal length gives its branches, segments in its own pixels",
           "[working_resolution][lines]") {
-  const RayScene scene = small_tree(camera(1280, 960, 1230));
+  const RayScene scene = small_tree(centred_camera(1280, 960, 1230));
   const Rendered r = render(scene);
   PipelineConfig cfg;
   const EllipseCompletion ellipse(cfg.ellipse);
