@@ -28,13 +28,18 @@ template <class F> void visit(FruitShapeConfig& c, F&& f) {
   f("sphere_radius_hi", c.sphere_radius_hi); f("max_rms_radii", c.max_rms_radii);
   f("rms_noise_per_m2", c.rms_noise_per_m2); f("noisy_sphere_vs_plane", c.noisy_sphere_vs_plane);
   f("noisy_min_bulge_radii", c.noisy_min_bulge_radii);
-  f("min_solidity", c.min_solidity); f("sphere_seeds", c.sphere_seeds);
+  f("min_solidity", c.min_solidity); f("clear_sphere_vs_plane", c.clear_sphere_vs_plane);
+  f("clear_sphere_min_solidity", c.clear_sphere_min_solidity); f("sphere_seeds", c.sphere_seeds);
   f("hue_modes", c.hue_modes); f("hue_mode_valley", c.hue_mode_valley); f("hue_modes_max", c.hue_modes_max);
   f("seed_ring_radii", c.seed_ring_radii); f("seed_min_ring_share", c.seed_min_ring_share);
   f("seed_min_surface_share", c.seed_min_surface_share);
   f("seed_bulge_lo", c.seed_bulge_lo); f("seed_bulge_hi", c.seed_bulge_hi); f("seed_disc_radii", c.seed_disc_radii);
   f("seed_outer_ring_radii", c.seed_outer_ring_radii); f("seed_min_curvature", c.seed_min_curvature);
   f("seed_max", c.seed_max);
+  f("vote_seeds", c.vote_seeds); f("vote_baseline_radii", c.vote_baseline_radii);
+  f("vote_cell_radii", c.vote_cell_radii); f("vote_min_disc_share", c.vote_min_disc_share);
+  f("vote_max_normal_coherence", c.vote_max_normal_coherence); f("vote_min_purity", c.vote_min_purity);
+  f("vote_radius_lo", c.vote_radius_lo); f("vote_radius_hi", c.vote_radius_hi);
 }
 template <class F> void visit(FruitSplitConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_cluster_vs_diameter", c.max_cluster_vs_diameter);

@@ -160,6 +160,13 @@ struct FruitShapeConfig {
   double noisy_sphere_vs_plane = 0.7;
   double noisy_min_bulge_radii = 0.25;
   double min_solidity = 0.85;      // green candidates: area / convex hull area
+  // or at least clear_sphere_min_solidity when the depth is clearly a
+  // sphere: its RMS at most clear_sphere_vs_plane of the best plane's (a
+  // fruit cut by a leaf or branch into a crescent or pieces has a low
+  // solidity, and a leaf clump no such sphere). clear_sphere_vs_plane = 0:
+  // min_solidity alone (and no fruit found by votes alone, vote_seeds).
+  double clear_sphere_vs_plane = 0.3;
+  double clear_sphere_min_solidity = 0.4;
   // Green and yellow candidates are found as spheres in the depth, not as
   // hue blobs (leaves share the hue and touch the fruit): a pixel of the
   // colour window is a fruit's front when, on a ring of seed_ring_radii R
@@ -190,6 +197,28 @@ struct FruitShapeConfig {
   double seed_outer_ring_radii = 0.85;
   double seed_min_curvature = 0.1;
   int seed_max = 8;
+  // Beside those seeds, spheres found by their normals' votes
+  // (voted_sphere_seeds in fruit_shape.hpp), so that a fruit whose front a
+  // leaf or branch hides is found from what shows of it: each pixel votes
+  // one radius R behind it along its normal (from the depth
+  // vote_baseline_radii R to either side); votes are counted in cubes of
+  // vote_cell_radii R, three cubes across. A centre holding at least
+  // vote_min_disc_share of the expected disc's pixels is a seed when its
+  // voters' mean normal is shorter than vote_max_normal_coherence (curved,
+  // not a plane), they cast vote_min_purity of the votes from its disc (the
+  // pixels within R of its projection and [-0.3 R, +R] of its front's depth:
+  // noise on a far surface or a leaf's fold puts a few votes anywhere), and
+  // their own radius (Cov(p, n) / Var(n)) lies within vote_radius_lo x the
+  // profile's smallest and vote_radius_hi x its largest radius. A fruit
+  // found by votes alone must be clearly a sphere (clear_sphere_vs_plane).
+  // false: the ring seeds alone.
+  bool vote_seeds = true;
+  double vote_baseline_radii = 0.25;
+  double vote_cell_radii = 0.25;
+  double vote_min_disc_share = 0.08;
+  double vote_max_normal_coherence = 0.95;
+  double vote_min_purity = 0.4;
+  double vote_radius_lo = 0.7, vote_radius_hi = 1.3;
 };
 
 // Touching fruit split into one candidate each (fruit_split.hpp). Sizes are

@@ -247,6 +247,15 @@ namespace {
 
 constexpr int kRefineMarginSearchPx = 2;  // refinement box margin, in search pixels
 
+// The camera of the search image: every scale-th pixel of the frame (a
+// nearest-neighbour resize by an integer factor).
+Intrinsics search_camera(const Intrinsics& K, int scale) {
+  Intrinsics s = K;
+  s.width = K.width / scale, s.height = K.height / scale;
+  s.fx = K.fx / scale, s.fy = K.fy / scale, s.cx = K.cx / scale, s.cy = K.cy / scale;
+  return s;
+}
+
 struct Candidate {
   FruitType type;
   HueBand band;
@@ -264,6 +273,7 @@ struct Candidate {
   cv::Point2d disc_centre_px;
   double disc_radius_px = 0, z_lo_m = 0, z_hi_m = 0;
   bool depthless = false;  // no reading: depth_m is the one its size gives (depthless_pass)
+  bool voted = false;      // its disc's seed came from the normals' votes alone (no ring seed)
 };
 
 // The pixels of `mask` inside a disc and a depth range (CV_8UC1 0/255);
@@ -305,8 +315,9 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band, const 
 // Blob search on one profile at reduced resolution: band, opening, pieces,
 // merging of the pieces one occluder cut apart. Returns every fruit found.
 std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Mat& valid,
-                                        double fx, int scale, FruitType t, const FruitProfile& prof, bool green,
+                                        const Intrinsics& K, int scale, FruitType t, const FruitProfile& prof, bool green,
                                         const FruitSegmentationConfig& cfg) {
+  const double fx = K.fx;
   std::vector<Candidate> found;
   std::optional<HueBand> band;
   if (green && cfg.shape.sphere_seeds) {
@@ -325,10 +336,25 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
     // Leaves share the hue and touch the fruit: the fruit is where the
     // window's pixels form a sphere's front in the depth.
     const double f_s = fx / scale;
-    for (const SphereSeed& seed : depth_sphere_seeds(mask & valid, depth_m, f_s, prof.diameter_m, cfg.shape)) {
+    const cv::Mat window = mask & valid;
+    std::vector<SphereSeed> seeds = depth_sphere_seeds(window, depth_m, f_s, prof.diameter_m, cfg.shape);
+    const size_t ring_seeds = seeds.size();
+    if (cfg.shape.vote_seeds) {
+      // A front hidden by a leaf or branch gives no ring seed; what shows of
+      // the fruit still votes for its centre. One seed per fruit.
+      const size_t ring = seeds.size();
+      for (const SphereSeed& v : voted_sphere_seeds(window, depth_m, search_camera(K, scale), prof, cfg.shape)) {
+        bool taken = false;
+        for (size_t i = 0; i < ring; ++i) taken |= cv::norm(seeds[i].px - v.px) < seeds[i].radius_px;
+        if (!taken) seeds.push_back(v);
+      }
+    }
+    for (size_t si = 0; si < seeds.size(); ++si) {
+      const SphereSeed& seed = seeds[si];
       const double r_m = 0.5 * prof.diameter_m;
       Candidate cand{t, *band, cv::Mat(), cv::Rect(), 0, false, &prof, seed.z_m, green, false, {}, 0, 0, 0};
       cand.disc = true;
+      cand.voted = si >= ring_seeds;
       cand.disc_centre_px = cv::Point2d((seed.px.x + 0.5) * scale, (seed.px.y + 0.5) * scale);
       cand.disc_radius_px = cfg.shape.seed_disc_radii * seed.radius_px * scale;
       cand.z_lo_m = seed.z_m - 0.3 * r_m;
@@ -555,7 +581,14 @@ bool shape_accepts(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics&
   const bool yellow = c.profile == &cfg.apple_yellow;
   if (!c.green && !cfg.shape.reject_non_spheres && !yellow) return true;
   const ShapeEvidence ev = fruit_shape_evidence(b.mask, depth_m, b.bbox, K, b.depth_median_m, *c.profile, cfg.shape);
-  if (c.green) return ev.judged && ev.sphere && ev.solidity >= cfg.shape.min_solidity;
+  if (c.green) {
+    // Found by votes alone (no front in view), or cut into a crescent, it
+    // must be clearly a sphere.
+    const bool clear = ev.fit.rms_m <= cfg.shape.clear_sphere_vs_plane * ev.fit.plane_rms_m;
+    if (c.voted && !clear) return false;
+    return ev.judged && ev.sphere &&
+           (ev.solidity >= cfg.shape.min_solidity || (clear && ev.solidity >= cfg.shape.clear_sphere_min_solidity));
+  }
   return !ev.judged || !ev.not_round;
 }
 
@@ -593,14 +626,14 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
   std::vector<Candidate> all;
   for (FruitType t : types)
     for (const FruitProfile* prof : ripe_profiles(cfg, t, type.has_value()))
-      for (auto& x : candidates_for(hsv_s, depth_s, valid_s, K.fx, kScale, t, *prof, false, cfg)) all.push_back(std::move(x));
+      for (auto& x : candidates_for(hsv_s, depth_s, valid_s, K, kScale, t, *prof, false, cfg)) all.push_back(std::move(x));
   // Green and yellow cultivars: the requested type's green window, or the
   // apple's when no type is requested. A green blob that a ripe-coloured
   // candidate already covers is that candidate.
   if (cfg.green_cultivars) {
     const FruitType gt = type ? *type : FruitType::Apple;
     const size_t ripe = all.size();
-    for (auto& x : candidates_for(hsv_s, depth_s, valid_s, K.fx, kScale, gt, green_profile_for(cfg, gt), true, cfg)) {
+    for (auto& x : candidates_for(hsv_s, depth_s, valid_s, K, kScale, gt, green_profile_for(cfg, gt), true, cfg)) {
       bool covered = false;
       for (size_t i = 0; i < ripe; ++i)
         covered |= (all[i].small_bbox & x.small_bbox).area() > 0.5 * std::min(all[i].small_bbox.area(), x.small_bbox.area());

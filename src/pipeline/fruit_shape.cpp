@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -192,6 +193,191 @@ std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
     kept.push_back(s);
     cv::circle(taken, s.px, static_cast<int>(std::ceil(s.radius_px)), 255, cv::FILLED);
     if (static_cast<int>(kept.size()) >= cfg.seed_max) break;
+  }
+  return kept;
+}
+
+}  // namespace pushview
+
+namespace pushview {
+namespace {
+
+constexpr double kMinVotes = 8;  // fewer voting pixels are no evidence, whatever the disc
+constexpr double kGridPerRadius = 4;  // voters per expected radius along a row (at least every pixel)
+constexpr size_t kMaxExamined = 4;  // distinct centres examined per seed wanted
+constexpr size_t kCellsPerSeed = 32;  // the fullest cells whose neighbourhoods are summed, per seed wanted
+
+// The votes that fell in one cube: their pixel weight and the sums of their
+// centres and normals.
+struct VoteCell {
+  double weight = 0;
+  Eigen::Vector3d centre_sum = Eigen::Vector3d::Zero(), normal_sum = Eigen::Vector3d::Zero();
+  void add(const VoteCell& o) { weight += o.weight, centre_sum += o.centre_sum, normal_sum += o.normal_sum; }
+};
+
+constexpr long long kCellOffset = 1 << 20;  // 21 bits per axis: any cell of a frame in range is positive
+long long cell_key(long long x, long long y, long long z) {
+  return ((x + kCellOffset) << 42) | ((y + kCellOffset) << 21) | (z + kCellOffset);
+}
+Eigen::Vector3i cell_index(long long key) {
+  return {static_cast<int>((key >> 42) - kCellOffset), static_cast<int>(((key >> 21) & 0x1FFFFF) - kCellOffset),
+          static_cast<int>((key & 0x1FFFFF) - kCellOffset)};
+}
+
+// One pixel's vote: the centre one radius behind it along its normal, with
+// the normal from the depth k pixels to either side (central differences
+// where both sides lie on the surface, else one-sided ones, so that a fruit
+// cut by leaves into narrow parts still votes). False when it cannot vote.
+struct Voter {
+  const cv::Mat& mask;
+  const cv::Mat& depth_m;
+  const Intrinsics& K;
+  double R;
+  Eigen::Vector3d point(int c, int r, double z) const {
+    return {(c - K.cx) * z / K.fx, (r - K.cy) * z / K.fy, z};
+  }
+  bool on_surface(int c, int r, double z0, double& z) const {
+    if (c < 0 || r < 0 || c >= mask.cols || r >= mask.rows || !mask.at<uchar>(r, c)) return false;
+    z = depth_m.at<float>(r, c);
+    return z > 0 && std::abs(z - z0) <= 0.6 * R;
+  }
+  bool tangent(int c, int r, double z, int dc, int dr, Eigen::Vector3d& t) const {
+    double za = z, zb = z;
+    const bool a = on_surface(c - dc, r - dr, z, za), b = on_surface(c + dc, r + dr, z, zb);
+    if (!a && !b) return false;
+    t = point(b ? c + dc : c, b ? r + dr : r, zb) - point(a ? c - dc : c, a ? r - dr : r, za);
+    return true;
+  }
+  bool vote(int c, int r, double z, int k, Eigen::Vector3d& centre, Eigen::Vector3d& normal) const {
+    Eigen::Vector3d tx, ty;
+    if (!tangent(c, r, z, k, 0, tx) || !tangent(c, r, z, 0, k, ty)) return false;
+    normal = tx.cross(ty);
+    const double len = normal.norm();
+    if (!(len > 0)) return false;
+    normal /= len;
+    const Eigen::Vector3d p = point(c, r, z);
+    if (normal.dot(p) > 0) normal = -normal;  // towards the camera
+    centre = p - R * normal;
+    return true;
+  }
+};
+
+}  // namespace
+
+std::vector<SphereSeed> voted_sphere_seeds(const cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics& K,
+                                           const FruitProfile& profile, const FruitShapeConfig& cfg) {
+  const double R = 0.5 * profile.diameter_m, min_diameter_m = profile.min_diameter_m, max_diameter_m = profile.max_diameter_m;
+  const double cell = cfg.vote_cell_radii * R;
+  const Voter voter{mask, depth_m, K, R};
+  auto disc_px = [&](double z_front) { return R * K.fx / z_front; };
+  // Votes on a grid of about a quarter of the expected radius (at least every
+  // pixel), each weighing the pixels it stands for.
+  std::unordered_map<long long, VoteCell> cells;
+  cells.reserve(static_cast<size_t>(cv::countNonZero(mask)) / 4 + 16);
+  cv::Mat voted = cv::Mat::zeros(mask.size(), CV_32FC1);  // the weight each pixel voted with
+  for (int r = 0; r < mask.rows; ++r) {
+    const uchar* m = mask.ptr<uchar>(r);
+    const float* zr = depth_m.ptr<float>(r);
+    for (int c = 0; c < mask.cols; ++c) {
+      if (!m[c] || zr[c] <= 0) continue;
+      const double r_px = R * K.fx / zr[c];
+      const int step = std::max(1, static_cast<int>(r_px / kGridPerRadius));
+      if (r % step != 0 || c % step != 0) continue;
+      const int k = std::max(1, static_cast<int>(std::lround(cfg.vote_baseline_radii * r_px)));
+      Eigen::Vector3d centre, normal;
+      if (!voter.vote(c, r, zr[c], k, centre, normal)) continue;
+      const double w = double(step) * step;
+      VoteCell& vc = cells[cell_key(static_cast<long long>(std::floor(centre.x() / cell)),
+                                    static_cast<long long>(std::floor(centre.y() / cell)),
+                                    static_cast<long long>(std::floor(centre.z() / cell)))];
+      vc.weight += w, vc.centre_sum += w * centre, vc.normal_sum += w * normal;
+      voted.at<float>(r, c) = static_cast<float>(w);
+    }
+  }
+  // A centre is a cell with its 3x3x3 neighbours holding vote_min_disc_share
+  // of the expected disc's pixels at its depth. A centre's fullest cell is
+  // among the fullest cells of the frame, so only those are looked at.
+  struct Peak {
+    long long key;
+    VoteCell votes;
+    Eigen::Vector3d centre;
+  };
+  std::vector<std::pair<double, long long>> fullest;
+  fullest.reserve(cells.size());
+  for (const auto& [key, vc] : cells) fullest.emplace_back(vc.weight, key);
+  const size_t looked_at = std::min(fullest.size(), kCellsPerSeed * static_cast<size_t>(std::max(1, cfg.seed_max)));
+  std::partial_sort(fullest.begin(), fullest.begin() + static_cast<long>(looked_at), fullest.end(),
+                    [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+  std::vector<Peak> peaks;
+  for (size_t i = 0; i < looked_at; ++i) {
+    const long long key = fullest[i].second;
+    const Eigen::Vector3i x = cell_index(key);
+    VoteCell sum;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(cell_key(x.x() + dx, x.y() + dy, x.z() + dz));
+          if (it != cells.end()) sum.add(it->second);
+        }
+    const Eigen::Vector3d centre = sum.centre_sum / sum.weight;
+    const double zf = centre.z() - R;
+    if (zf <= 0 || sum.weight < std::max(kMinVotes, cfg.vote_min_disc_share * CV_PI * disc_px(zf) * disc_px(zf)))
+      continue;
+    peaks.push_back({key, sum, centre});
+  }
+  // The most votes first: a near fruit's many consistent votes are more
+  // evidence than a far surface's few, whatever their share of its disc.
+  std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) {
+    return a.votes.weight != b.votes.weight ? a.votes.weight > b.votes.weight : a.key < b.key;
+  });
+  const double rho_lo = cfg.vote_radius_lo * 0.5 * min_diameter_m, rho_hi = cfg.vote_radius_hi * 0.5 * max_diameter_m;
+  std::vector<SphereSeed> kept;
+  std::vector<Eigen::Vector3d> seen;  // centres taken or refuted: their neighbours are the same surface
+  for (const Peak& pk : peaks) {
+    // At most a few times seed_max distinct centres are examined: the
+    // weaker ones hold fewer votes than any fruit worth a seed.
+    if (static_cast<int>(kept.size()) >= cfg.seed_max || seen.size() >= kMaxExamined * static_cast<size_t>(cfg.seed_max)) break;
+    bool near = false;
+    for (const auto& q : seen) near |= (q - pk.centre).norm() < 1.2 * R;
+    if (near) continue;
+    seen.push_back(pk.centre);
+    // Its voters must face different ways (a plane's normals agree).
+    if (pk.votes.normal_sum.norm() > cfg.vote_max_normal_coherence * pk.votes.weight) continue;
+    // And they must have cast a share of the votes from its disc (noise on
+    // a far surface or a leaf's fold puts a few votes anywhere).
+    const double z_front = pk.centre.z() - R;
+    const double r_px = disc_px(z_front);
+    const double u = pk.centre.x() * K.fx / pk.centre.z() + K.cx, v = pk.centre.y() * K.fy / pk.centre.z() + K.cy;
+    const cv::Rect box = cv::Rect(static_cast<int>(std::floor(u - r_px)), static_cast<int>(std::floor(v - r_px)),
+                                  static_cast<int>(2 * r_px) + 2, static_cast<int>(2 * r_px) + 2) &
+                         cv::Rect(0, 0, mask.cols, mask.rows);
+    // Its voters (the disc's pixels whose vote fell within it) as a sphere
+    // of unknown radius: p = C + rho n, so rho = Cov(p, n) / Var(n). A
+    // fruit's lies in its plausible range; a leaf's normals barely vary and
+    // its rho is noise.
+    double in_disc = 0, w_sum = 0, nn = 0, pn = 0;
+    Eigen::Vector3d p_sum = Eigen::Vector3d::Zero(), n_sum = Eigen::Vector3d::Zero();
+    for (int r = box.y; r < box.y + box.height; ++r)
+      for (int c = box.x; c < box.x + box.width; ++c) {
+        const double du = c - u, dv = r - v, z = depth_m.at<float>(r, c);
+        const double w = voted.at<float>(r, c);
+        if (w <= 0 || du * du + dv * dv > r_px * r_px || z < z_front - 0.3 * R || z > z_front + R) continue;
+        in_disc += w;
+        const int k = std::max(1, static_cast<int>(std::lround(cfg.vote_baseline_radii * R * K.fx / z)));
+        Eigen::Vector3d centre, normal;
+        if (!voter.vote(c, r, z, k, centre, normal) || (centre - pk.centre).norm() > 1.5 * cell) continue;
+        const Eigen::Vector3d p = voter.point(c, r, z);
+        w_sum += w, p_sum += w * p, n_sum += w * normal;
+        nn += w * normal.squaredNorm(), pn += w * p.dot(normal);
+      }
+    if (w_sum < cfg.vote_min_purity * in_disc || w_sum <= 0) continue;
+    const Eigen::Vector3d p_mean = p_sum / w_sum, n_mean = n_sum / w_sum;
+    const double var_n = nn / w_sum - n_mean.squaredNorm(), cov_pn = pn / w_sum - p_mean.dot(n_mean);
+    const double rho = var_n > 1e-9 ? cov_pn / var_n : 0.0;
+    if (rho < rho_lo || rho > rho_hi) continue;
+    const int ui = static_cast<int>(std::lround(u)), vi = static_cast<int>(std::lround(v));
+    if (ui < 0 || vi < 0 || ui >= mask.cols || vi >= mask.rows) continue;
+    kept.push_back({cv::Point(ui, vi), z_front, r_px, pk.votes.weight / (CV_PI * r_px * r_px)});
   }
   return kept;
 }

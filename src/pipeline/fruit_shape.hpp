@@ -60,4 +60,16 @@ struct SphereSeed {
 std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& depth_m, double fx,
                                            double diameter_m, const FruitShapeConfig& cfg);
 
+// Fronts of fruit-sized spheres voted by the surface normals of `mask`'s
+// depth pixels (FruitShapeConfig::vote_seeds): a pixel's normal, from the
+// depth vote_baseline_radii R to either side, points from the centre of a
+// sphere of the expected radius R one radius behind it. A fruit's visible
+// part votes for one centre however leaves or branches cut it, also when
+// its front is hidden (where depth_sphere_seeds looks); a flat or thin
+// surface spreads its votes. `K` is the camera of the mask's pixels. Seeds
+// at the sphere's front (the centre's projection, the centre's depth less
+// R), the most votes first.
+std::vector<SphereSeed> voted_sphere_seeds(const cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics& K,
+                                           const FruitProfile& profile, const FruitShapeConfig& cfg);
+
 }  // namespace pushview
