@@ -342,10 +342,9 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
     if (cfg.shape.vote_seeds) {
       // A front hidden by a leaf or branch gives no ring seed; what shows of
       // the fruit still votes for its centre. One seed per fruit.
-      const size_t ring = seeds.size();
       for (const SphereSeed& v : voted_sphere_seeds(window, depth_m, search_camera(K, scale), prof, cfg.shape)) {
         bool taken = false;
-        for (size_t i = 0; i < ring; ++i) taken |= cv::norm(seeds[i].px - v.px) < seeds[i].radius_px;
+        for (size_t i = 0; i < ring_seeds; ++i) taken |= cv::norm(seeds[i].px - v.px) < seeds[i].radius_px;
         if (!taken) seeds.push_back(v);
       }
     }

@@ -197,9 +197,6 @@ std::vector<SphereSeed> depth_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
   return kept;
 }
 
-}  // namespace pushview
-
-namespace pushview {
 namespace {
 
 constexpr double kMinVotes = 8;  // fewer voting pixels are no evidence, whatever the disc
@@ -266,26 +263,29 @@ struct Voter {
 
 std::vector<SphereSeed> voted_sphere_seeds(const cv::Mat& mask, const cv::Mat& depth_m, const Intrinsics& K,
                                            const FruitProfile& profile, const FruitShapeConfig& cfg) {
-  const double R = 0.5 * profile.diameter_m, min_diameter_m = profile.min_diameter_m, max_diameter_m = profile.max_diameter_m;
+  const double R = 0.5 * profile.diameter_m;
   const double cell = cfg.vote_cell_radii * R;
   const Voter voter{mask, depth_m, K, R};
-  auto disc_px = [&](double z_front) { return R * K.fx / z_front; };
+  auto disc_px = [&](double z) { return R * K.fx / z; };  // the expected radius in pixels at depth z
+  auto baseline_px = [&](double r_px) { return std::max(1, static_cast<int>(std::lround(cfg.vote_baseline_radii * r_px))); };
   // Votes on a grid of about a quarter of the expected radius (at least every
   // pixel), each weighing the pixels it stands for.
   std::unordered_map<long long, VoteCell> cells;
   cells.reserve(static_cast<size_t>(cv::countNonZero(mask)) / 4 + 16);
-  cv::Mat voted = cv::Mat::zeros(mask.size(), CV_32FC1);  // the weight each pixel voted with
+  // The weight each pixel voted with. The check of a centre below casts its
+  // disc's votes again: that is cheaper than keeping every pixel's vote
+  // (a few dozen discs are checked, the whole window votes).
+  cv::Mat voted = cv::Mat::zeros(mask.size(), CV_32FC1);
   for (int r = 0; r < mask.rows; ++r) {
     const uchar* m = mask.ptr<uchar>(r);
     const float* zr = depth_m.ptr<float>(r);
     for (int c = 0; c < mask.cols; ++c) {
       if (!m[c] || zr[c] <= 0) continue;
-      const double r_px = R * K.fx / zr[c];
+      const double r_px = disc_px(zr[c]);
       const int step = std::max(1, static_cast<int>(r_px / kGridPerRadius));
       if (r % step != 0 || c % step != 0) continue;
-      const int k = std::max(1, static_cast<int>(std::lround(cfg.vote_baseline_radii * r_px)));
       Eigen::Vector3d centre, normal;
-      if (!voter.vote(c, r, zr[c], k, centre, normal)) continue;
+      if (!voter.vote(c, r, zr[c], baseline_px(r_px), centre, normal)) continue;
       const double w = double(step) * step;
       VoteCell& vc = cells[cell_key(static_cast<long long>(std::floor(centre.x() / cell)),
                                     static_cast<long long>(std::floor(centre.y() / cell)),
@@ -330,7 +330,8 @@ std::vector<SphereSeed> voted_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
   std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) {
     return a.votes.weight != b.votes.weight ? a.votes.weight > b.votes.weight : a.key < b.key;
   });
-  const double rho_lo = cfg.vote_radius_lo * 0.5 * min_diameter_m, rho_hi = cfg.vote_radius_hi * 0.5 * max_diameter_m;
+  const double rho_lo = cfg.vote_radius_lo * 0.5 * profile.min_diameter_m;
+  const double rho_hi = cfg.vote_radius_hi * 0.5 * profile.max_diameter_m;
   std::vector<SphereSeed> kept;
   std::vector<Eigen::Vector3d> seen;  // centres taken or refuted: their neighbours are the same surface
   for (const Peak& pk : peaks) {
@@ -363,9 +364,8 @@ std::vector<SphereSeed> voted_sphere_seeds(const cv::Mat& mask, const cv::Mat& d
         const double w = voted.at<float>(r, c);
         if (w <= 0 || du * du + dv * dv > r_px * r_px || z < z_front - 0.3 * R || z > z_front + R) continue;
         in_disc += w;
-        const int k = std::max(1, static_cast<int>(std::lround(cfg.vote_baseline_radii * R * K.fx / z)));
         Eigen::Vector3d centre, normal;
-        if (!voter.vote(c, r, z, k, centre, normal) || (centre - pk.centre).norm() > 1.5 * cell) continue;
+        if (!voter.vote(c, r, z, baseline_px(disc_px(z)), centre, normal) || (centre - pk.centre).norm() > 1.5 * cell) continue;
         const Eigen::Vector3d p = voter.point(c, r, z);
         w_sum += w, p_sum += w * p, n_sum += w * normal;
         nn += w * normal.squaredNorm(), pn += w * p.dot(normal);
