@@ -113,9 +113,10 @@ void bm_stage(benchmark::State& st, const Frame* f, int stage) {
         break;
       }
       case 8: benchmark::DoNotOptimize(RansacLines(cfg.ransac).detect(segs2d, branch, depth_lines, f->K)); break;
-      case 9: {  // the depth sphere at the image centre (target.centre_sphere)
+      case 9: {  // the depth sphere at the image centre (target.centre_sphere, its own floors)
         const cv::Point2d centre(0.5 * (f->bgr.cols - 1), 0.5 * (f->bgr.rows - 1));
-        benchmark::DoNotOptimize(fruit_sphere_at(hsv, f->depth_m, f->K, cfg.fruit, std::nullopt, centre));
+        benchmark::DoNotOptimize(
+            fruit_sphere_at(hsv, f->depth_m, f->K, centre_sphere_config(cfg.fruit, cfg.target), std::nullopt, centre));
         break;
       }
     }

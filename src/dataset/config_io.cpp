@@ -50,9 +50,10 @@ template <class F> void visit(FruitSplitConfig& c, F&& f) {
 }
 template <class F> void visit(RequestSphereConfig& c, F&& f) {
   f("enabled", c.enabled); f("window_radii", c.window_radii); f("iterations", c.iterations);
-  f("inlier_m", c.inlier_m); f("inlier_per_m2", c.inlier_per_m2); f("min_support_disc", c.min_support_disc);
+  f("radii", c.radii); f("inlier_m", c.inlier_m); f("inlier_per_m2", c.inlier_per_m2); f("min_support_disc", c.min_support_disc);
   f("min_colour_share", c.min_colour_share);
   f("max_rms_vs_plane", c.max_rms_vs_plane); f("max_behind_share", c.max_behind_share); f("max_points", c.max_points);
+  f("nearest_centre", c.nearest_centre);
 }
 template <class F> void visit(SurfaceGrowConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_rms_radii", c.max_rms_radii);
@@ -160,6 +161,9 @@ template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("centre_weight", c.centre_weight);
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("border_weight", c.border_weight);
   f("centre_window_share", c.centre_window_share); f("centre_sphere", c.centre_sphere);
+  f("centre_sphere_min_support_disc", c.centre_sphere_min_support_disc);
+  f("centre_sphere_max_points", c.centre_sphere_max_points);
+  f("centre_sphere_nearest_centre", c.centre_sphere_nearest_centre);
   f("centre_depthless", c.centre_depthless);
 }
 template <class F> void visit(LineSupportConfig& c, F&& f) {

@@ -21,16 +21,20 @@ class LineEstimator;  // pipeline/line_estimator.hpp
 // in the depth alone: a sphere of a plausible fruit radius (the profiles'
 // min/max diameters, widened by 10 %) whose projected disc holds the pixel,
 // among the depth readings in any fruit window (ripe or green, so leaves
-// too) within window_radii of the largest radius around the pixel. RANSAC:
-// `iterations` readings drawn, each with its surface normal and four radii
-// giving a centre; a hypothesis scores the readings on it less those behind
-// it; the best are refined by least squares. Its readings within
+// too) within window_radii of the largest radius around the pixel, sampled
+// on a grid of at most max_points. RANSAC: `iterations` readings drawn, each
+// with its surface normal and `radii` radii (evenly over the plausible
+// range) giving a centre; a hypothesis scores the readings on it less those
+// behind it; the best are refined by least squares. Its readings within
 // inlier_m + inlier_per_m2 z^2 of the sphere are the visible fruit, kept when
 // they cover min_support_disc of the sphere's disc and min_colour_share of
 // its readings of any colour (the surface is of fruit colour), fit it better than a
 // plane (rms <= max_rms_vs_plane of the plane's) and at most
 // max_behind_share of the readings within 0.8 of its silhouette lie behind
-// its surface (a fruit there would hide them). A caller who names a pixel
+// its surface (a fruit there would hide them). The hypotheses are judged
+// in the order of their projected centre's distance from the pixel (in
+// projected radii), the first accepted is the fruit (nearest_centre; false:
+// most inliers first, in a cluster often the neighbour). A caller who names a pixel
 // says a fruit is there; the colour of an unripe or shaded fruit among
 // leaves need not say so. enabled = false: no_fruit instead.
 // See docs/method.md, "A fruit found at the named pixel".
@@ -38,12 +42,14 @@ struct RequestSphereConfig {
   bool enabled = true;
   double window_radii = 2.5;
   int iterations = 300;
+  int radii = 4;  // evenly over the plausible range; the least-squares refinement finds the fruit's own
   double inlier_m = 0.003, inlier_per_m2 = 0.003;  // stereo noise grows with z^2
-  double min_support_disc = 0.15;
+  double min_support_disc = 0.1;  // a third-visible fruit shows ~0.1-0.15 of its disc on its sphere (0.15: the former rule)
   double min_colour_share = 0.6;
   double max_rms_vs_plane = 0.7;
   double max_behind_share = 0.1;
-  int max_points = 2000;
+  int max_points = 8000;  // 2000 (the former rule) left ~8 readings on a third-visible small fruit
+  bool nearest_centre = true;
 };
 
 // The chosen fruit's visible mask grown on its own surface in the depth
@@ -613,8 +619,15 @@ struct TargetChoiceConfig {
   // fruits join the frame's. 0: the frame-wide search only.
   double centre_window_share = 0.5;
   // And the depth sphere of fruit.request_sphere at the image centre joins
-  // them when no candidate holds the centre pixel.
+  // them when no candidate holds the centre pixel, with its own support,
+  // sample grid and order: no caller has said a fruit is there, so those of
+  // fruit.request_sphere's former rule (a lower support took a leaf mass at
+  // the centre of a 1920x1080 frame for a fruit; see docs/method.md, "A
+  // fruit found at the named pixel").
   bool centre_sphere = true;
+  double centre_sphere_min_support_disc = 0.15;
+  int centre_sphere_max_points = 2000;
+  bool centre_sphere_nearest_centre = false;
   // And, before it, a ripe-coloured blob of the central window without any
   // depth reading that holds the centre pixel (a fruit nearer than the
   // sensor's minimum range), when no candidate holds it.

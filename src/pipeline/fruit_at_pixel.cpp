@@ -17,7 +17,6 @@ namespace pushview {
 namespace {
 
 constexpr unsigned kSeed = 20261215;  // fixed: the same frame gives the same fruit
-constexpr int kRadii = 4;             // radii tried per reading, r_lo to r_hi
 constexpr int kMinPoints = 20;        // readings needed before a sphere is tried
 constexpr int kMaxHypotheses = 6;     // distinct spheres judged, most inliers first
 constexpr double kCoreRadii = 0.8;    // the free-space test's share of the silhouette
@@ -159,8 +158,9 @@ class SphereSearch {
       const Eigen::Vector3d& p_i = sm.p[size_t(i)];
       const std::optional<Eigen::Vector3d> normal = normal_at(sm.pixel(i), p_i);
       if (!normal) continue;
-      for (int k = 0; k < kRadii; ++k) {
-        const double radius = s_.r_lo + (s_.r_hi - s_.r_lo) * k / (kRadii - 1);
+      const int n_radii = std::max(2, rc_.radii);
+      for (int k = 0; k < n_radii; ++k) {
+        const double radius = s_.r_lo + (s_.r_hi - s_.r_lo) * k / (n_radii - 1);
         const Sphere s{p_i - radius * *normal, radius};
         if (!plausible(s)) continue;
         // Only the samples whose rays pass near the sphere can be on it or
@@ -337,6 +337,13 @@ std::optional<Found> judge(const SphereSearch& finder, const Sphere& s, const cv
   return f;
 }
 
+// How far the sphere's projected centre lies from pixel `px`, in its
+// projected radii.
+double centre_offset(const Intrinsics& K, const Sphere& s, const cv::Point2d& px) {
+  const Eigen::Vector2d c = project_px(K, s.c);
+  return std::hypot(c.x() - px.x, c.y() - px.y) / (s.r * K.fx / s.c.z());
+}
+
 FruitType type_by_colour(const cv::Mat& hsv, const cv::Mat& mask, const FruitSegmentationConfig& cfg,
                          const std::vector<FruitType>& types) {
   FruitType best = types.front();
@@ -365,8 +372,17 @@ std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& dept
   const int half = static_cast<int>(std::clamp(want, 1.0, double(std::max(hsv.cols, hsv.rows))));
   const cv::Rect win = cv::Rect(p.x - half, p.y - half, 2 * half + 1, 2 * half + 1) & img;
   const SphereSearch finder(hsv, depth_m, K, cfg, search, p, win);
+  // The hypotheses centred nearest the pixel are judged first: in a cluster
+  // the neighbour behind or in front of the named fruit, whose disc also
+  // holds the pixel, often has more readings on it
+  // (RequestSphereConfig::nearest_centre).
+  std::vector<Sphere> hypotheses = finder.ransac();
+  if (rc.nearest_centre)
+    std::stable_sort(hypotheses.begin(), hypotheses.end(), [&](const Sphere& a, const Sphere& b) {
+      return centre_offset(K, a, px) < centre_offset(K, b, px);
+    });
   std::optional<Found> found;
-  for (const Sphere& s : finder.ransac())
+  for (const Sphere& s : hypotheses)
     if ((found = judge(finder, s, depth_m, K, win, rc))) break;
   if (!found) return std::nullopt;
 
@@ -377,6 +393,14 @@ std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& dept
   b.band = window_of(profile_for(cfg, b.type));
   b.score = b.area_px;
   return b;
+}
+
+FruitSegmentationConfig centre_sphere_config(const FruitSegmentationConfig& fruit, const TargetChoiceConfig& target) {
+  FruitSegmentationConfig c = fruit;
+  c.request_sphere.min_support_disc = target.centre_sphere_min_support_disc;
+  c.request_sphere.max_points = target.centre_sphere_max_points;
+  c.request_sphere.nearest_centre = target.centre_sphere_nearest_centre;
+  return c;
 }
 
 }  // namespace pushview

@@ -25,4 +25,10 @@ std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& dept
                                          const FruitSegmentationConfig& cfg, std::optional<FruitType> type,
                                          const cv::Point2d& px);
 
+// The search's config at the image centre without a named pixel
+// (target.centre_sphere): `fruit` with the centre's evidence floors
+// and order (target.centre_sphere_min_support_disc, _max_points,
+// _nearest_centre).
+FruitSegmentationConfig centre_sphere_config(const FruitSegmentationConfig& fruit, const TargetChoiceConfig& target);
+
 }  // namespace pushview

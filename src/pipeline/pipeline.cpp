@@ -450,12 +450,14 @@ bool centre_held(const std::vector<FruitBlob>& candidates, const cv::Size& image
 }
 
 // The depth sphere at the image centre (target.centre_sphere) when no
-// candidate's visible part holds the centre pixel.
+// candidate's visible part holds the centre pixel, on the centre's own
+// evidence floors (target.centre_sphere_*).
 void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
                        const PipelineConfig& cfg, std::optional<FruitType> type) {
   if (centre_held(candidates, f.bgr.size())) return;
   const cv::Point2d centre(0.5 * (f.bgr.cols - 1), 0.5 * (f.bgr.rows - 1));
-  if (std::optional<FruitBlob> b = fruit_sphere_at(hsv, f.depth_m, f.K, cfg.fruit, type, centre))
+  if (std::optional<FruitBlob> b =
+          fruit_sphere_at(hsv, f.depth_m, f.K, centre_sphere_config(cfg.fruit, cfg.target), type, centre))
     if (static_cast<int>(candidates.size()) < kMaxRequestCandidates) candidates.push_back(std::move(*b));
 }
 

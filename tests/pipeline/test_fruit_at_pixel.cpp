@@ -92,6 +92,38 @@ TEST_CASE("a flat leaf and a ball twice a fruit's size at the named pixel are no
   CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {450, 240}).has_value());
 }
 
+TEST_CASE("in a cluster, the sphere centred at the named pixel is the fruit, not the neighbour with more readings",
+          "[fruit][target]") {
+  const Intrinsics K = centred_camera(640, 480, 615.0);
+  const double u = 330, v = 236;
+  // The named apple behind a leaf over its centre; a neighbour in front of
+  // it, fully in view, whose disc (33 px at 0.68 m) also holds the pixel,
+  // 31 px from its centre; 77 mm between the centres (no overlap).
+  RayScene s;
+  s.K = K;
+  s.background_z = 2.0;
+  s.ellipsoids.push_back({backproject(K, u, v, 0.75), {0.036, 0.036, 0.036}, kGreenApple});
+  s.ellipsoids.push_back({backproject(K, u + 31, v, 0.68), {0.036, 0.036, 0.036}, kGreenApple});
+  s.ellipsoids.push_back({backproject(K, u - 2, v, 0.66), {0.008, 0.05, 0.0015}, kLeafYellowGreen});
+  Rendered r = render(s);
+  std::mt19937 rng(11);
+  add_depth_noise(r.frame.depth_m, rng, 0.002);
+  cv::Mat hsv;
+  cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+  const cv::Mat named = r.ids == 0, neighbour = r.ids == 1;
+  REQUIRE(r.ids.at<int>(cv::Point(330, 236)) == 2);  // the pixel shows the leaf
+  REQUIRE(cv::countNonZero(neighbour) > cv::countNonZero(named));
+  PipelineConfig cfg;
+  const std::optional<FruitBlob> b = fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {u, v});
+  REQUIRE(b.has_value());
+  CHECK(share_on(b->mask, named) >= 0.9);
+  // The first sphere accepted, most readings first: the neighbour.
+  cfg.fruit.request_sphere.nearest_centre = false;
+  const std::optional<FruitBlob> first = fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {u, v});
+  REQUIRE(first.has_value());
+  CHECK(share_on(first->mask, neighbour) >= 0.9);
+}
+
 TEST_CASE("the pipeline falls back on the depth sphere at a named pixel, or at the centre, that the colour search misses",
           "[fruit][target]") {
   const Intrinsics K = centred_camera(640, 480, 615.0);
