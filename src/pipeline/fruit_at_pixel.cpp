@@ -18,7 +18,7 @@ namespace {
 
 constexpr unsigned kSeed = 20261215;  // fixed: the same frame gives the same fruit
 constexpr int kMinPoints = 20;        // readings needed before a sphere is tried
-constexpr int kMaxHypotheses = 6;     // distinct spheres judged, most inliers first
+constexpr int kMaxHypotheses = 6;     // distinct spheres judged, the most inliers among them
 constexpr double kCoreRadii = 0.8;    // the free-space test's share of the silhouette
 constexpr uchar kNone = 0, kReading = 1, kColoured = 2;  // a sample cell's state
 

@@ -124,6 +124,37 @@ TEST_CASE("in a cluster, the sphere centred at the named pixel is the fruit, not
   CHECK(share_on(first->mask, neighbour) >= 0.9);
 }
 
+TEST_CASE("a small fruit more than half behind leaves is found at the named pixel on the finer grid, not the former one",
+          "[fruit][target]") {
+  const Intrinsics K = centred_camera(640, 480, 615.0);
+  const double u = 300, v = 250, z = 1.0;
+  // A 50 mm green fruit (a radius of 15 px at 1 m) behind two leaves of its
+  // hue that hide 56 % of it.
+  RayScene s;
+  s.K = K;
+  s.background_z = 2.0;
+  const Eigen::Vector3d c = backproject(K, u, v, z);
+  s.ellipsoids.push_back({c, {0.025, 0.025, 0.025}, kGreenApple});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(-0.012, 0.012, -0.05), {0.028, 0.022, 0.0015}, kLeafYellowGreen});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(0.03, 0.02, -0.06), {0.012, 0.02, 0.0015}, kLeafYellowGreen});
+  Rendered r = render(s);
+  std::mt19937 rng(5);
+  add_depth_noise(r.frame.depth_m, rng, 0.002);
+  cv::Mat hsv;
+  cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+  const cv::Mat fruit = r.ids == 0;
+  const double disc = CV_PI * std::pow(0.025 * K.fx / z, 2);
+  INFO("visible share of the disc " << cv::countNonZero(fruit) / disc);
+  REQUIRE(cv::countNonZero(fruit) < 0.5 * disc);
+  PipelineConfig cfg;
+  const std::optional<FruitBlob> b = fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {u, v});
+  REQUIRE(b.has_value());
+  CHECK(share_on(b->mask, fruit) >= 0.9);
+  // 2000 readings over the window (about 200 px across) leave too few on it.
+  cfg.fruit.request_sphere.max_points = 2000;
+  CHECK_FALSE(fruit_sphere_at(hsv, r.frame.depth_m, K, cfg.fruit, std::nullopt, {u, v}).has_value());
+}
+
 TEST_CASE("the pipeline falls back on the depth sphere at a named pixel, or at the centre, that the colour search misses",
           "[fruit][target]") {
   const Intrinsics K = centred_camera(640, 480, 615.0);
