@@ -150,6 +150,7 @@ class SphereSearch {
   std::vector<Sphere> ransac() const {
     const Samples sm = samples();
     if (static_cast<int>(sm.coloured.size()) < kMinPoints) return {};
+    const int n_radii = std::max(2, rc_.radii);  // radii tried per reading, r_lo to r_hi
     std::mt19937 rng(kSeed);
     std::uniform_int_distribution<size_t> pick(0, sm.coloured.size() - 1);
     std::vector<std::pair<int, Sphere>> scored;
@@ -158,7 +159,6 @@ class SphereSearch {
       const Eigen::Vector3d& p_i = sm.p[size_t(i)];
       const std::optional<Eigen::Vector3d> normal = normal_at(sm.pixel(i), p_i);
       if (!normal) continue;
-      const int n_radii = std::max(2, rc_.radii);
       for (int k = 0; k < n_radii; ++k) {
         const double radius = s_.r_lo + (s_.r_hi - s_.r_lo) * k / (n_radii - 1);
         const Sphere s{p_i - radius * *normal, radius};

@@ -248,7 +248,9 @@ namespace {
 constexpr int kRefineMarginSearchPx = 2;  // refinement box margin, in search pixels
 
 // The camera of the search image: every scale-th pixel of the frame (a
-// nearest-neighbour resize by an integer factor).
+// nearest-neighbour resize by an integer factor, so pixel x of it is pixel
+// scale x of the frame; intrinsics_at_size maps pixel centres, as an area
+// resize does).
 Intrinsics search_camera(const Intrinsics& K, int scale) {
   Intrinsics s = K;
   s.width = K.width / scale, s.height = K.height / scale;
