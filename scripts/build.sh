@@ -6,9 +6,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 BUILD_DIR=${PUSHVIEW_BUILD_DIR:-build}
 JOBS=${PUSHVIEW_JOBS:-2}
-launcher=()
-# ccache, when installed, only speeds up rebuilds; the build does not need it.
-if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache); fi
+source scripts/ccache_env.sh  # sets `launcher`
 # PUSHVIEW_WERROR=ON (CI sets it) turns every compiler warning into an error.
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPUSHVIEW_WERROR="${PUSHVIEW_WERROR:-OFF}" \
   "${launcher[@]}" "$@" >/dev/null

@@ -14,8 +14,7 @@ BUILD=${PUSHVIEW_FUZZ_BUILD_DIR:-build-fuzz}
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=(scene_json result_json config_json camera_json image)
 
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+source scripts/ccache_env.sh  # sets `launcher`
 CC=clang CXX=clang++ cmake -S fuzz -B "$BUILD" -G Ninja "${launcher[@]}" >/dev/null || exit 2
 cmake --build "$BUILD" -j"${PUSHVIEW_JOBS:-2}" --target "${TARGETS[@]/#/fuzz_}" || exit 2
 

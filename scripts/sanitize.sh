@@ -23,8 +23,7 @@ SAN="-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all 
 # by one and freed by the other reads 8 bytes before the block. Keep Eigen's
 # normal choice so that both sides agree.
 SAN_DEFS="-DEIGEN_MALLOC_ALREADY_ALIGNED=1"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+source scripts/ccache_env.sh  # sets `launcher`
 werror=()
 [ -n "${PUSHVIEW_WERROR:-}" ] && werror=(-DPUSHVIEW_WERROR="$PUSHVIEW_WERROR")
 cmake -S . -B "$BUILD" -G Ninja "${launcher[@]}" "${werror[@]}" \
