@@ -49,6 +49,8 @@ void register_synth(CLI::App& app) {
   sub->add_option("--decoys", o->base.decoys, "fruit-coloured balls that are not fruit, 0-3 (default: drawn)");
   sub->add_option("--exposure", o->base.exposure_ev, "exposure offset in stops (EV), e.g. -1.5 .. 1.5");
   sub->add_option("--cast", o->cast, "colour cast: per-channel gains R,G,B, e.g. 1.2,1,0.85");
+  sub->add_option("--depth-fattening", o->base.depth_fatten_px,
+                  "stereo foreground fattening of the depth, px at 615 px focal (0: none, the default)");
   sub->add_option("--min-z", o->base.min_z_m, "nearest target depth in m (0.4)");
   sub->add_option("--max-z", o->base.max_z_m, "farthest target depth in m (1.5)");
   auto* cam = sub->add_option("--camera", o->camera,

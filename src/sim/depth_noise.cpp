@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -66,6 +67,26 @@ cv::Mat surface_holes(const cv::Mat& lit_bgr, const DepthModel& dm, cv::RNG& rng
   return holes;
 }
 
+// Foreground fattening (DepthModel::fatten_px): the nearest depth within
+// the band, for pixels whose own surface lies clearly behind it; the rest
+// keep their z. The new silhouette then drops readings as any other does.
+cv::Mat fattened_z(const cv::Mat& z_m, const Intrinsics& K, const DepthModel& dm) {
+  const int r = std::max(1, int(std::lround(dm.fatten_px * K.fx / 615.0)));
+  cv::Mat far = z_m.clone();
+  far.setTo(std::numeric_limits<float>::max(), z_m <= 0);
+  cv::Mat nearest;
+  cv::erode(far, nearest, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  cv::Mat out = z_m.clone();
+  for (int y = 0; y < z_m.rows; ++y) {
+    const float* z = z_m.ptr<float>(y);
+    const float* n = nearest.ptr<float>(y);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < z_m.cols; ++x)
+      if (z[x] > 0 && n[x] < z[x] * (1 - dm.edge_rel_jump)) o[x] = n[x];
+  }
+  return out;
+}
+
 }  // namespace
 
 cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, const DepthModel& dm,
@@ -110,21 +131,24 @@ cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, c
   }
   // The discontinuity band scales with the resolution (one pixel at 615 px).
   const int er = std::max(1, int(std::lround(K.fx / 615.0)));
+  const cv::Mat fat = dm.fatten_px > 0 ? fattened_z(z_m, K, dm) : cv::Mat();
+  const cv::Mat& z_seen = fat.empty() ? z_m : fat;  // the surface the matcher reports
   cv::Mat out(H, W, CV_16UC1, cv::Scalar(0));
   for (int y = 0; y < H; ++y) {
     const float* z = z_m.ptr<float>(y);
+    const float* zf = fat.empty() ? nullptr : fat.ptr<float>(y);
     const uint8_t* v = valid.ptr<uint8_t>(y);
     const uint8_t* sh = surface.empty() ? nullptr : surface.ptr<uint8_t>(y);
     uint16_t* o = out.ptr<uint16_t>(y);
     for (int x = 0; x < W; ++x) {
-      const double zt = z[x];
+      const double zt = zf ? zf[x] : z[x];
       if (zt <= 0 || !v[x] || zt < dm.min_z_m || zt > dm.max_z_m) continue;
       bool edge = false;
       for (int dy = -er; dy <= er && !edge; ++dy)
         for (int dx = -er; dx <= er; ++dx) {
           const int yy = y + dy, xx = x + dx;
           if (yy < 0 || yy >= H || xx < 0 || xx >= W) continue;
-          const float zn = z_m.at<float>(yy, xx);
+          const float zn = z_seen.at<float>(yy, xx);
           if (zn <= 0 || std::abs(zn - zt) > dm.edge_rel_jump * zt) { edge = true; break; }
         }
       if (edge && rng.uniform(0.0, 1.0) < dm.edge_drop_p) continue;

@@ -15,6 +15,11 @@
 // of focal length wide), clumped holes on very dark surfaces (little IR
 // return) and on glints (specular highlights saturate the sensor), no
 // reading on the sky, and 16-bit quantisation in units of depth_scale_m.
+// Optional (fatten_px > 0, off in both presets so that committed scenes
+// stay as they were made): stereo foreground fattening. A block matcher's
+// window that straddles a silhouette matches the nearer, textured surface,
+// so the background beside a near object reads the object's depth: a thin
+// branch is wider in the depth than in the colour image.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +47,7 @@ struct DepthModel {
   double dark_drop_p = 0.6;
   double glint_level = 0.96;    // lit luminance above which a highlight saturates
   double glint_drop_p = 0.85;
+  double fatten_px = 0;         // > 0: foreground fattening this far (px at 615 px focal; scaled with fx)
 };
 
 DepthModel d435_depth_model();

@@ -71,6 +71,8 @@ json model_to_json_value(const SceneModel& m) {
   j["exposure_ev"] = r6(m.exposure_ev);
   j["cast"] = v3(m.cast);
   j["sensor"] = m.sensor;
+  // Written only when set, so that scenes made without it keep their files.
+  if (m.depth_fatten_px > 0) j["depth_fatten_px"] = r6(m.depth_fatten_px);
   j["variety"] = m.variety;
   j["cluster"] = m.cluster;
   json dc = json::array();
@@ -144,6 +146,7 @@ SceneModel read_model(const json& j) {
   m.exposure_ev = j.value("exposure_ev", 0.0);
   if (j.contains("cast")) m.cast = to_v3(j, "cast");
   m.sensor = j.value("sensor", std::string("d435"));
+  m.depth_fatten_px = j.value("depth_fatten_px", 0.0);
   m.variety = j.value("variety", std::string());
   m.cluster = j.value("cluster", 1);
   if (j.contains("decoys"))

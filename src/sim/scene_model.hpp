@@ -91,6 +91,7 @@ struct SceneModel {
   double exposure_ev = 0.0;      // requested exposure offset (stops), on top of the preset's
   Eigen::Vector3d cast{1.0, 1.0, 1.0};  // requested colour cast: per-channel gains, R G B
   std::string sensor = "d435";   // depth sensor model: d435 | azure_kinect (depth_noise.hpp)
+  double depth_fatten_px = 0;    // stereo foreground fattening (DepthModel::fatten_px); 0: none
   std::string variety = "";      // fruit colour variety (tree_builder.hpp), informative
   int cluster = 1;               // fruits in the target's cluster (the target included)
   std::vector<BranchSeg> branches;

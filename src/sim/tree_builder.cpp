@@ -311,6 +311,8 @@ void validate_params(const SynthParams& p) {
     throw std::invalid_argument("colour cast gains must be in (0, 4]");
   if (p.sensor != "d435" && p.sensor != "azure_kinect")
     throw std::invalid_argument("unknown sensor '" + p.sensor + "' (expected d435 or azure_kinect)");
+  if (!(p.depth_fatten_px >= 0.0 && p.depth_fatten_px <= 10.0))
+    throw std::invalid_argument("depth fattening must be 0-10 px");
 }
 
 namespace {
@@ -675,6 +677,7 @@ SceneModel build_model(const SynthParams& p, int attempt, double cover) {
   b.variety = variety;
   b.m.variety = variety;
   b.m.sensor = p.sensor;
+  b.m.depth_fatten_px = p.depth_fatten_px;
   b.m.exposure_ev = p.exposure_ev;
   b.m.cast = p.cast;
   place_target(b, p, attempt);

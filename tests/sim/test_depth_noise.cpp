@@ -1,5 +1,5 @@
 // D435 depth model: RMS noise, quantisation, minimum range, invalid band left
-// of a near object.
+// of a near object, foreground fattening.
 #include <catch2/catch.hpp>
 
 #include <opencv2/core.hpp>
@@ -43,4 +43,28 @@ TEST_CASE("invalid band left of a near object, as wide as the disparity step") {
   CHECK(zeros_in_band == 319 - (320 - int(band) + 2));
   CHECK(zeros_far < 5);
   CHECK(d.at<uint16_t>(row, 400) == Approx(500).margin(5));
+}
+
+TEST_CASE("foreground fattening: the background beside a near bar reads the bar's depth, only when asked") {
+  pushview::Intrinsics K;
+  cv::Mat z(480, 640, CV_32F, cv::Scalar(1.0f));
+  z(cv::Rect(300, 0, 6, 480)).setTo(0.5f);  // a near branch, 6 px wide, on a wall
+  DepthModel fat = d435_depth_model();
+  fat.fatten_px = 2;
+  const cv::Mat plain = simulate_depth(z, K, 5), fattened = simulate_depth(z, K, 5, fat);
+  auto near_rows = [](const cv::Mat& d, int x) {
+    int n = 0;
+    for (int r = 0; r < d.rows; ++r) n += std::abs(int(d.at<uint16_t>(r, x)) - 500) < 15;
+    return n;
+  };
+  // One pixel right of the bar: inside the fattened band, away from its new edge.
+  CHECK(near_rows(plain, 306) == 0);
+  CHECK(near_rows(fattened, 306) > 0.95 * 480);
+  // Beyond the band the wall reads the wall, and the bar itself the bar.
+  CHECK(near_rows(fattened, 310) == 0);
+  CHECK(near_rows(fattened, 303) > 0.95 * 480);
+  // Far from the bar the wall reads the wall (the noise draws differ: one stream).
+  const cv::Mat far = fattened(cv::Rect(400, 0, 200, 480));
+  CHECK(cv::mean(far, far > 0)[0] == Approx(1000).margin(2));
+  CHECK(cv::countNonZero(far) > 0.97 * far.total());
 }
