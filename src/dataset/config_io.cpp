@@ -53,7 +53,7 @@ template <class F> void visit(RequestSphereConfig& c, F&& f) {
   f("radii", c.radii); f("inlier_m", c.inlier_m); f("inlier_per_m2", c.inlier_per_m2); f("min_support_disc", c.min_support_disc);
   f("min_colour_share", c.min_colour_share);
   f("max_rms_vs_plane", c.max_rms_vs_plane); f("max_behind_share", c.max_behind_share); f("max_points", c.max_points);
-  f("nearest_centre", c.nearest_centre);
+  f("nearest_centre", c.nearest_centre); f("concentric_radii", c.concentric_radii);
 }
 template <class F> void visit(SurfaceGrowConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_rms_radii", c.max_rms_radii);

@@ -50,6 +50,12 @@ struct RequestSphereConfig {
   double max_behind_share = 0.1;
   int max_points = 8000;  // 2000 (the former rule) left ~8 readings on a third-visible small fruit
   bool nearest_centre = true;
+  // With nearest_centre: the accepted sphere gives way to a later one centred
+  // within this many of its projected radii of it (the same fruit at
+  // another radius) when that one holds more fruit-coloured readings; a
+  // sphere smaller than the fruit fits the central cap of its front as well.
+  // 0: the first accepted stays (the former rule).
+  double concentric_radii = 0.25;
 };
 
 // The chosen fruit's visible mask grown on its own surface in the depth

@@ -344,6 +344,54 @@ double centre_offset(const Intrinsics& K, const Sphere& s, const cv::Point2d& px
   return std::hypot(c.x() - px.x, c.y() - px.y) / (s.r * K.fx / s.c.z());
 }
 
+// The projected centre of a sphere, in image pixels.
+Eigen::Vector2d centre_px(const Intrinsics& K, const Sphere& s) { return project_px(K, s.c); }
+
+// Share of a sphere's projected disc that its fruit-coloured readings cover.
+double disc_share(const Found& f, const Intrinsics& K) {
+  const double r_px = f.sphere.r * K.fx / f.sphere.c.z();
+  return cv::countNonZero(f.mask) / (CV_PI * r_px * r_px);
+}
+
+// Whether `larger` explains the readings of `f` and more: a radius at least
+// a tenth larger, nine tenths of f's readings among its own, and its disc
+// covered at least four fifths as well (a sphere grown over a neighbour or
+// the background covers its disc far less).
+bool explains_more(const Found& larger, const Found& f, const Intrinsics& K) {
+  if (larger.sphere.r < 1.1 * f.sphere.r) return false;
+  const int kept = cv::countNonZero(larger.mask & f.mask);
+  return kept >= 0.9 * cv::countNonZero(f.mask) && disc_share(larger, K) >= 0.8 * disc_share(f, K);
+}
+
+// The first hypothesis judge() accepts. In the nearest-centred order, the
+// later ones centred on the same place (concentric_radii of its projected
+// radius) are judged too, and one that explains its readings and more
+// replaces it: a sphere smaller than the fruit fits the central cap of
+// its front, and may lie nearer the pixel by a fraction of a radius.
+std::optional<Found> first_accepted(const std::vector<Sphere>& hypotheses, const SphereSearch& finder,
+                                    const cv::Mat& depth_m, const Intrinsics& K, const cv::Rect& win,
+                                    const RequestSphereConfig& rc) {
+  std::optional<Found> best;
+  Eigen::Vector2d first_c;
+  double reach_px = 0;
+  for (const Sphere& s : hypotheses) {
+    if (best) {
+      if (!rc.nearest_centre || rc.concentric_radii <= 0) break;
+      if ((centre_px(K, s) - first_c).norm() > reach_px) continue;
+    }
+    std::optional<Found> f = judge(finder, s, depth_m, K, win, rc);
+    if (!f) continue;
+    if (!best) {
+      first_c = centre_px(K, f->sphere);
+      reach_px = rc.concentric_radii * f->sphere.r * K.fx / f->sphere.c.z();
+      best = std::move(f);
+    } else if (explains_more(*f, *best, K)) {
+      best = std::move(f);
+    }
+  }
+  return best;
+}
+
 FruitType type_by_colour(const cv::Mat& hsv, const cv::Mat& mask, const FruitSegmentationConfig& cfg,
                          const std::vector<FruitType>& types) {
   FruitType best = types.front();
@@ -381,9 +429,7 @@ std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& dept
     std::stable_sort(hypotheses.begin(), hypotheses.end(), [&](const Sphere& a, const Sphere& b) {
       return centre_offset(K, a, px) < centre_offset(K, b, px);
     });
-  std::optional<Found> found;
-  for (const Sphere& s : hypotheses)
-    if ((found = judge(finder, s, depth_m, K, win, rc))) break;
+  std::optional<Found> found = first_accepted(hypotheses, finder, depth_m, K, win, rc);
   if (!found) return std::nullopt;
 
   FruitBlob b;
