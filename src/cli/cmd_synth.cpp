@@ -51,6 +51,9 @@ void register_synth(CLI::App& app) {
   sub->add_option("--cast", o->cast, "colour cast: per-channel gains R,G,B, e.g. 1.2,1,0.85");
   sub->add_option("--depth-fattening", o->base.depth_fatten_px,
                   "stereo foreground fattening of the depth, px at 615 px focal (0: none, the default)");
+  sub->add_option("--depth-mixed", o->base.depth_mixed_share,
+                  "share of the silhouette pixels kept that read between both sides, 0-1 (time-of-flight "
+                  "flying pixels; 0: none, the default)");
   sub->add_option("--min-z", o->base.min_z_m, "nearest target depth in m (0.4)");
   sub->add_option("--max-z", o->base.max_z_m, "farthest target depth in m (1.5)");
   auto* cam = sub->add_option("--camera", o->camera,

@@ -133,6 +133,7 @@ cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, c
   const int er = std::max(1, int(std::lround(K.fx / 615.0)));
   const cv::Mat fat = dm.fatten_px > 0 ? fattened_z(z_m, K, dm) : cv::Mat();
   const cv::Mat& z_seen = fat.empty() ? z_m : fat;  // the surface the matcher reports
+  cv::RNG mix_rng(seed ^ 0x313Du);  // own stream: without mixed pixels nothing changes
   cv::Mat out(H, W, CV_16UC1, cv::Scalar(0));
   for (int y = 0; y < H; ++y) {
     const float* z = z_m.ptr<float>(y);
@@ -144,17 +145,21 @@ cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, c
       const double zt = zf ? zf[x] : z[x];
       if (zt <= 0 || !v[x] || zt < dm.min_z_m || zt > dm.max_z_m) continue;
       bool edge = false;
+      float z_other = 0;  // the first neighbour across the discontinuity (0: none there)
       for (int dy = -er; dy <= er && !edge; ++dy)
         for (int dx = -er; dx <= er; ++dx) {
           const int yy = y + dy, xx = x + dx;
           if (yy < 0 || yy >= H || xx < 0 || xx >= W) continue;
           const float zn = z_seen.at<float>(yy, xx);
-          if (zn <= 0 || std::abs(zn - zt) > dm.edge_rel_jump * zt) { edge = true; break; }
+          if (zn <= 0 || std::abs(zn - zt) > dm.edge_rel_jump * zt) { edge = true, z_other = zn; break; }
         }
       if (edge && rng.uniform(0.0, 1.0) < dm.edge_drop_p) continue;
       if (sh && sh[x]) continue;
-      const double sd = depth_sigma_m(zt, dm);
-      const double zn = zt + sd * (0.9 * field.at<float>(y, x) + 0.44 * rng.gaussian(1.0));
+      double z_read = zt;
+      if (edge && dm.mixed_p > 0 && z_other > 0 && mix_rng.uniform(0.0, 1.0) < dm.mixed_p)
+        z_read = zt + mix_rng.uniform(0.0, 1.0) * (z_other - zt);
+      const double sd = depth_sigma_m(z_read, dm);
+      const double zn = z_read + sd * (0.9 * field.at<float>(y, x) + 0.44 * rng.gaussian(1.0));
       const double q = std::round(zn / K.depth_scale_m);
       o[x] = uint16_t(std::clamp(q, 0.0, 65535.0));
     }

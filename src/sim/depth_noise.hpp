@@ -20,6 +20,10 @@
 // window that straddles a silhouette matches the nearer, textured surface,
 // so the background beside a near object reads the object's depth: a thin
 // branch is wider in the depth than in the colour image.
+// Optional (mixed_p > 0, off in both presets): mixed pixels. A time-of-
+// flight pixel that sees both sides of a silhouette returns a depth between
+// them (a "flying pixel"); that share of the discontinuity pixels not
+// dropped reads a uniform blend of its own depth and the other side's.
 #pragma once
 
 #include <cstdint>
@@ -48,6 +52,7 @@ struct DepthModel {
   double glint_level = 0.96;    // lit luminance above which a highlight saturates
   double glint_drop_p = 0.85;
   double fatten_px = 0;         // > 0: foreground fattening this far (px at 615 px focal; scaled with fx)
+  double mixed_p = 0;           // share of the discontinuity pixels kept that read between the two surfaces
 };
 
 DepthModel d435_depth_model();

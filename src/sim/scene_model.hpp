@@ -92,6 +92,7 @@ struct SceneModel {
   Eigen::Vector3d cast{1.0, 1.0, 1.0};  // requested colour cast: per-channel gains, R G B
   std::string sensor = "d435";   // depth sensor model: d435 | azure_kinect (depth_noise.hpp)
   double depth_fatten_px = 0;    // stereo foreground fattening (DepthModel::fatten_px); 0: none
+  double depth_mixed_share = 0;  // mixed pixels at silhouettes (DepthModel::mixed_p); 0: none
   std::string variety = "";      // fruit colour variety (tree_builder.hpp), informative
   int cluster = 1;               // fruits in the target's cluster (the target included)
   std::vector<BranchSeg> branches;

@@ -57,6 +57,7 @@ Scene render_scene(const SceneModel& m, const std::string& id) {
   s.bgr = apply_color_sensor(lit, L, m.exposure_jitter, m.sensor_seed, m.exposure_ev, m.cast);
   DepthModel dm = depth_model(m.sensor);
   dm.fatten_px = m.depth_fatten_px;
+  dm.mixed_p = m.depth_mixed_share;
   s.depth_raw = simulate_depth(all.z_m, m.camera, m.sensor_seed, dm, lit);
   for (size_t i = 0; i < m.fruits.size(); ++i) {
     const Fruit& f = m.fruits[i];

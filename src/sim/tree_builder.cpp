@@ -313,6 +313,8 @@ void validate_params(const SynthParams& p) {
     throw std::invalid_argument("unknown sensor '" + p.sensor + "' (expected d435 or azure_kinect)");
   if (!(p.depth_fatten_px >= 0.0 && p.depth_fatten_px <= 10.0))
     throw std::invalid_argument("depth fattening must be 0-10 px");
+  if (!(p.depth_mixed_share >= 0.0 && p.depth_mixed_share <= 1.0))
+    throw std::invalid_argument("mixed-pixel share must be 0-1");
 }
 
 namespace {
@@ -678,6 +680,7 @@ SceneModel build_model(const SynthParams& p, int attempt, double cover) {
   b.m.variety = variety;
   b.m.sensor = p.sensor;
   b.m.depth_fatten_px = p.depth_fatten_px;
+  b.m.depth_mixed_share = p.depth_mixed_share;
   b.m.exposure_ev = p.exposure_ev;
   b.m.cast = p.cast;
   place_target(b, p, attempt);

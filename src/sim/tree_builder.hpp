@@ -25,6 +25,7 @@ struct SynthParams {
   Intrinsics camera;              // D435 colour stream, 640x480 by default
   std::string sensor = "d435";    // depth model: d435 | azure_kinect (depth_noise.hpp)
   double depth_fatten_px = 0;     // stereo foreground fattening, px at 615 px focal (DepthModel::fatten_px)
+  double depth_mixed_share = 0;   // time-of-flight mixed pixels at silhouettes (DepthModel::mixed_p)
   // Colour variety: apple red | bicolour | green | yellow, citrus ripe |
   // unripe (green-yellow); "auto" draws one from the seed.
   std::string variety = "auto";

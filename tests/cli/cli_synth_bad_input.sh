@@ -28,6 +28,7 @@ check camera --camera "unknown camera" --camera kinect9
 check variety "synth options" "unknown variety" --fruit apple --variety purple
 check exposure "synth options" "exposure" --exposure 7
 check fattening "synth options" "fattening" --depth-fattening 12
+check mixed "synth options" "mixed-pixel" --depth-mixed 1.5
 check seeds_key badkey.txt "unknown key 'colour'" --seeds "$T/badkey.txt"
 check seeds_cluster badcluster.txt "cluster must be 1-5" --seeds "$T/badcluster.txt"
 check seeds_variety badvariety.txt "unknown variety" --seeds "$T/badvariety.txt"

@@ -1,5 +1,5 @@
 // D435 depth model: RMS noise, quantisation, minimum range, invalid band left
-// of a near object, foreground fattening.
+// of a near object, foreground fattening, mixed pixels.
 #include <catch2/catch.hpp>
 
 #include <opencv2/core.hpp>
@@ -67,4 +67,22 @@ TEST_CASE("foreground fattening: the background beside a near bar reads the bar'
   const cv::Mat far = fattened(cv::Rect(400, 0, 200, 480));
   CHECK(cv::mean(far, far > 0)[0] == Approx(1000).margin(2));
   CHECK(cv::countNonZero(far) > 0.97 * far.total());
+}
+
+TEST_CASE("mixed pixels: a time-of-flight silhouette reads between its two sides, only when asked") {
+  pushview::Intrinsics K;
+  cv::Mat z(480, 640, CV_32F, cv::Scalar(2.0f));
+  z(cv::Rect(200, 140, 240, 200)).setTo(0.8f);  // a near board on a far wall
+  DepthModel mixed = azure_kinect_depth_model();
+  mixed.mixed_p = 1.0;
+  const cv::Mat plain = simulate_depth(z, K, 9, azure_kinect_depth_model()), flying = simulate_depth(z, K, 9, mixed);
+  auto between = [](const cv::Mat& d) { return cv::countNonZero((d > 850) & (d < 1950)); };
+  CHECK(between(plain) == 0);
+  // The board's outline is about 880 px long, two pixels wide on each side;
+  // 30 % of those are kept (edge_drop_p 0.7), and each reads between.
+  CHECK(between(flying) > 300);
+  // Inside the board and on the open wall nothing changes.
+  const cv::Rect inner(220, 160, 200, 160), wall(20, 20, 150, 100);
+  CHECK(cv::countNonZero(plain(inner) != flying(inner)) == 0);
+  CHECK(cv::countNonZero(plain(wall) != flying(wall)) == 0);
 }
