@@ -3,8 +3,9 @@
 // lightings and the levels that were not fixed; ids are <fruit>_<lighting>_NN.
 // With --seeds FILE, each line "id fruit lighting level seed [key=value ...]"
 // makes one scene (benchmarks/scenes/seeds.txt; '#' starts a comment); the
-// optional keys are variety, cluster, decoys, ev, cast (R,G,B) and camera
-// (d435 | azure_kinect), as the options of the same names.
+// optional keys are variety, cluster, decoys, ev, cast (R,G,B), camera
+// (d435 | azure_kinect), fatten and mixed, as the options of the same names
+// (--depth-fattening, --depth-mixed).
 #include <chrono>
 #include <cstdio>
 #include <fstream>

@@ -52,6 +52,8 @@ bool apply_seed_key(const std::string& kv, SynthParams* p, std::string* why) {
     else if (key == "cluster") p->cluster = std::stoi(val, &used);
     else if (key == "decoys") p->decoys = std::stoi(val, &used);
     else if (key == "ev") p->exposure_ev = std::stod(val, &used);
+    else if (key == "fatten") p->depth_fatten_px = std::stod(val, &used);
+    else if (key == "mixed") p->depth_mixed_share = std::stod(val, &used);
     else if (key == "cast") {
       if (!parse_cast(val, &p->cast)) return *why = "cast must be R,G,B, got '" + val + "'", false;
       used = val.size();
