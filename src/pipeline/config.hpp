@@ -52,9 +52,10 @@ struct RequestSphereConfig {
   bool nearest_centre = true;
   // With nearest_centre: the accepted sphere gives way to a later one centred
   // within this many of its projected radii of it (the same fruit at
-  // another radius) when that one holds more fruit-coloured readings; a
-  // sphere smaller than the fruit fits the central cap of its front as well.
-  // 0: the first accepted stays (the former rule).
+  // another radius) that explains its readings and more (docs/method.md,
+  // "A fruit found at the named pixel"); a sphere smaller than the fruit
+  // fits the central cap of its front as well. 0: the first accepted stays
+  // (the former rule).
   double concentric_radii = 0.25;
 };
 

@@ -302,6 +302,12 @@ struct Found {
   int any_colour = 0;   // its readings of any colour
 };
 
+// A sphere's radius in the image, in pixels (at its centre's depth).
+double radius_px(const Intrinsics& K, const Sphere& s) { return s.r * K.fx / s.c.z(); }
+
+// The projected centre of a sphere, in image pixels.
+Eigen::Vector2d centre_px(const Intrinsics& K, const Sphere& s) { return project_px(K, s.c); }
+
 Found readings_on(const SphereSearch& finder, const Sphere& s) {
   Found f{s, cv::Mat(), 0};
   f.mask = finder.mask_on(s, &f.any_colour);
@@ -326,7 +332,7 @@ std::optional<Found> judge(const SphereSearch& finder, const Sphere& s, const cv
     }
   }
   if (!fit.valid || fit.radius_m > finder.max_radius()) return std::nullopt;
-  const double r_px = f.sphere.r * K.fx / f.sphere.c.z();
+  const double r_px = radius_px(K, f.sphere);
   const double area = cv::countNonZero(f.mask);
   if (area < rc.min_support_disc * CV_PI * r_px * r_px) return std::nullopt;
   // A fruit's surface is of fruit colour, not a bark or trunk surface with
@@ -340,16 +346,13 @@ std::optional<Found> judge(const SphereSearch& finder, const Sphere& s, const cv
 // How far the sphere's projected centre lies from pixel `px`, in its
 // projected radii.
 double centre_offset(const Intrinsics& K, const Sphere& s, const cv::Point2d& px) {
-  const Eigen::Vector2d c = project_px(K, s.c);
-  return std::hypot(c.x() - px.x, c.y() - px.y) / (s.r * K.fx / s.c.z());
+  const Eigen::Vector2d c = centre_px(K, s);
+  return std::hypot(c.x() - px.x, c.y() - px.y) / radius_px(K, s);
 }
-
-// The projected centre of a sphere, in image pixels.
-Eigen::Vector2d centre_px(const Intrinsics& K, const Sphere& s) { return project_px(K, s.c); }
 
 // Share of a sphere's projected disc that its fruit-coloured readings cover.
 double disc_share(const Found& f, const Intrinsics& K) {
-  const double r_px = f.sphere.r * K.fx / f.sphere.c.z();
+  const double r_px = radius_px(K, f.sphere);
   return cv::countNonZero(f.mask) / (CV_PI * r_px * r_px);
 }
 
@@ -383,7 +386,7 @@ std::optional<Found> first_accepted(const std::vector<Sphere>& hypotheses, const
     if (!f) continue;
     if (!best) {
       first_c = centre_px(K, f->sphere);
-      reach_px = rc.concentric_radii * f->sphere.r * K.fx / f->sphere.c.z();
+      reach_px = rc.concentric_radii * radius_px(K, f->sphere);
       best = std::move(f);
     } else if (explains_more(*f, *best, K)) {
       best = std::move(f);

@@ -40,6 +40,10 @@ double depth_sigma_m(double z, const DepthModel& dm) {
 
 namespace {
 
+// The focal length (px) at which the discontinuity band and the fattening
+// are given in pixels: the D435 colour stream at 640x480.
+constexpr double kReferenceFocalPx = 615.0;
+
 // Pixels that read nothing for reasons of the surface: too dark, or a glint.
 // Holes come in clumps (the matcher or the pixel fails over a patch): a
 // smooth random field at 1/3 resolution below the local drop probability.
@@ -71,7 +75,7 @@ cv::Mat surface_holes(const cv::Mat& lit_bgr, const DepthModel& dm, cv::RNG& rng
 // the band, for pixels whose own surface lies clearly behind it; the rest
 // keep their z. The new silhouette then drops readings as any other does.
 cv::Mat fattened_z(const cv::Mat& z_m, const Intrinsics& K, const DepthModel& dm) {
-  const int r = std::max(1, int(std::lround(dm.fatten_px * K.fx / 615.0)));
+  const int r = std::max(1, int(std::lround(dm.fatten_px * K.fx / kReferenceFocalPx)));
   cv::Mat far = z_m.clone();
   far.setTo(std::numeric_limits<float>::max(), z_m <= 0);
   cv::Mat nearest;
@@ -130,19 +134,18 @@ cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, c
     surface = surface_holes(lit_bgr, dm, hole_rng);
   }
   // The discontinuity band scales with the resolution (one pixel at 615 px).
-  const int er = std::max(1, int(std::lround(K.fx / 615.0)));
+  const int er = std::max(1, int(std::lround(K.fx / kReferenceFocalPx)));
   const cv::Mat fat = dm.fatten_px > 0 ? fattened_z(z_m, K, dm) : cv::Mat();
   const cv::Mat& z_seen = fat.empty() ? z_m : fat;  // the surface the matcher reports
   cv::RNG mix_rng(seed ^ 0x313Du);  // own stream: without mixed pixels nothing changes
   cv::Mat out(H, W, CV_16UC1, cv::Scalar(0));
   for (int y = 0; y < H; ++y) {
-    const float* z = z_m.ptr<float>(y);
-    const float* zf = fat.empty() ? nullptr : fat.ptr<float>(y);
+    const float* z = z_seen.ptr<float>(y);
     const uint8_t* v = valid.ptr<uint8_t>(y);
     const uint8_t* sh = surface.empty() ? nullptr : surface.ptr<uint8_t>(y);
     uint16_t* o = out.ptr<uint16_t>(y);
     for (int x = 0; x < W; ++x) {
-      const double zt = zf ? zf[x] : z[x];
+      const double zt = z[x];
       if (zt <= 0 || !v[x] || zt < dm.min_z_m || zt > dm.max_z_m) continue;
       bool edge = false;
       float z_other = 0;  // the first neighbour across the discontinuity (0: none there)
