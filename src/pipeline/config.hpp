@@ -318,6 +318,12 @@ struct FruitSegmentationConfig {
   // With it, a fruit-sized sphere in the depth at the pixel (request_sphere)
   // also comes before a neighbour beside the pixel.
   bool request_sphere_first = true;
+  // When the search finds no fruit (auto, after the depthless search) or
+  // none at a named pixel, it runs once more with every profile's
+  // saturation floor times this: a fruit against a bright sky, under
+  // veiling glare, reads paler than any ripe floor (docs/method.md, "Pale
+  // fruit"). 1 or 0: no such search.
+  double pale_sat_floor_scale = 0.5;
   FruitSplitConfig split;
   FruitShapeConfig shape;
   RequestSphereConfig request_sphere;

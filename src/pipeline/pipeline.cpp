@@ -406,6 +406,21 @@ const FruitBlob* request_contained_first(std::vector<FruitBlob>& candidates, con
   return cfg.fruit.request_sphere_first ? nullptr : sphere_at_request(candidates, hsv, f, cfg, type);
 }
 
+// Whether the last search for a fruit runs (pale fruit, docs/method.md).
+bool pale_search(const FruitSegmentationConfig& fruit) {
+  return fruit.pale_sat_floor_scale > 0 && fruit.pale_sat_floor_scale != 1.0;
+}
+
+// The segmentation config of that search: every profile's saturation floor
+// times fruit.pale_sat_floor_scale.
+FruitSegmentationConfig pale_config(const FruitSegmentationConfig& fruit) {
+  FruitSegmentationConfig fc = fruit;
+  for (FruitProfile* p : {&fc.apple, &fc.lemon, &fc.orange, &fc.apple_yellow, &fc.apple_green, &fc.lemon_green,
+                          &fc.orange_green})
+    p->sat_min *= fruit.pale_sat_floor_scale;
+  return fc;
+}
+
 // The central window of `share` of the frame's width and height
 // (target.centre_window_share).
 cv::Rect central_window(const cv::Size& image, double share) {
@@ -530,6 +545,8 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   if (!cfg.target_px && cfg.target.centre_sphere) add_centre_sphere(candidates, hsv, f, cfg, type);
   if (!cfg.target_px && candidates.empty() && cfg.fruit.depthless_fallback)
     candidates = segment_fruit_without_depth(hsv, f, cfg, type, max_candidates);
+  if (!cfg.target_px && candidates.empty() && pale_search(cfg.fruit))
+    candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, pale_config(cfg.fruit), type, max_candidates);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob = nullptr;
@@ -583,6 +600,11 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   if (cfg.target_px && !blob && cfg.fruit.depthless_fallback) {
     candidates = segment_fruit_without_depth(hsv, f, cfg, type, kMaxRequestCandidates);
     blob = requested_target(candidates, *cfg.target_px, f, cfg);
+  }
+  if (cfg.target_px && !blob && pale_search(cfg.fruit)) {
+    PipelineConfig pc = cfg;
+    pc.fruit = pale_config(cfg.fruit);
+    blob = request_contained_first(candidates, hsv, f, pc, type, max_candidates);
   }
   clock.lap("target_choice");
   if (!blob) {
