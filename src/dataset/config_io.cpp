@@ -161,6 +161,7 @@ template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("branch_weight", c.branch_weight); f("branch_min_cross_diameters", c.branch_min_cross_diameters);
   f("centre_weight", c.centre_weight);
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("border_weight", c.border_weight);
+  f("min_expected_area", c.min_expected_area);
   f("centre_window_share", c.centre_window_share); f("centre_sphere", c.centre_sphere);
   f("centre_sphere_min_support_disc", c.centre_sphere_min_support_disc);
   f("centre_sphere_max_points", c.centre_sphere_max_points);

@@ -272,10 +272,16 @@ std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candi
   for (const auto& c : candidates) {
     RankedCandidate rc{&c, analyse_fruit(c, f, cfg, quick), 0};
     const FruitEstimate& e = rc.quick;
-    const double full = cv::countNonZero(e.mask_full);
+    const double completed = cv::countNonZero(e.mask_full);
     if (tc.occluded_first) {
-      rc.score = c.score * full / std::max(1.0, c.area_px);
+      rc.score = c.score * completed / std::max(1.0, c.area_px);
     } else {
+      // The quick ellipse completes a fruit that a branch or leaf hides too
+      // small: its size in the score is at least the expected fruit's disc
+      // at its depth (target.min_expected_area).
+      const double d_px =
+          c.depth_median_m > 0 ? profile_for(cfg.fruit, c.type).diameter_m * f.K.fx / c.depth_median_m : 0.0;
+      const double full = std::max(completed, tc.min_expected_area * 0.25 * CV_PI * d_px * d_px);
       const double r = (e.center_px - centre).norm();
       rc.score = full * std::exp(-0.5 * r * r / (sigma * sigma));
       if (e.occluded) rc.score *= tc.occluded_weight;
