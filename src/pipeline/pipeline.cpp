@@ -261,6 +261,18 @@ struct RankedCandidate {
   double score = 0;
 };
 
+// Whether most of c's visible part (over half) lies within a candidate with
+// a larger visible part: a part of that fruit, found again by another
+// search (the central window, the depth sphere).
+bool part_of_larger(const FruitBlob& c, const std::vector<FruitBlob>& candidates) {
+  for (const FruitBlob& o : candidates) {
+    if (&o == &c || o.area_px <= c.area_px) continue;
+    const cv::Rect both = c.bbox & o.bbox;
+    if (both.area() > 0 && cv::countNonZero(c.mask(both) & o.mask(both)) > 0.5 * c.area_px) return true;
+  }
+  return false;
+}
+
 std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candidates, const Frame& f,
                                              const PipelineConfig& cfg, size_t colour_found) {
   const TargetChoiceConfig& tc = cfg.target;
@@ -276,12 +288,14 @@ std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candi
     if (tc.occluded_first) {
       rc.score = c.score * completed / std::max(1.0, c.area_px);
     } else {
-      // The quick ellipse completes a fruit that a branch or leaf hides too
-      // small: its size in the score is at least the expected fruit's disc
-      // at its depth (target.min_expected_area).
+      // The quick ellipse completes a fruit segmented only in part to that
+      // part: its size in the score is at least the expected fruit's disc
+      // at its depth (target.min_expected_area), unless it is a part of a
+      // larger candidate (the same fruit found twice).
       const double d_px =
           c.depth_median_m > 0 ? profile_for(cfg.fruit, c.type).diameter_m * f.K.fx / c.depth_median_m : 0.0;
-      const double full = std::max(completed, tc.min_expected_area * 0.25 * CV_PI * d_px * d_px);
+      const double floor = part_of_larger(c, candidates) ? 0.0 : tc.min_expected_area * 0.25 * CV_PI * d_px * d_px;
+      const double full = std::max(completed, floor);
       const double r = (e.center_px - centre).norm();
       rc.score = full * std::exp(-0.5 * r * r / (sigma * sigma));
       if (e.occluded) rc.score *= tc.occluded_weight;
