@@ -615,8 +615,9 @@ struct TargetChoiceConfig {
   double occluded_weight = 2.0;         // score factor of a candidate the completion finds occluded
   double centrality_sigma_diagonal = 0.2;  // centrality of the completed centre, share of the diagonal
   // A candidate's size in the score is at least this share of the profile's
-  // disc at its depth: the quick ellipse completes a hidden fruit too small
-  // (docs/method.md, "Target choice", step 4). 0: its completed area.
+  // disc at its depth: the quick ellipse completes a fruit segmented only in
+  // part to that part (docs/method.md, "The expected area in the score").
+  // 0: its completed area.
   double min_expected_area = 1.0;
   double border_weight = 0.25;          // score factor of a candidate whose completion reaches the image border
   // Score factor of an occluded candidate whose hidden part a branch line

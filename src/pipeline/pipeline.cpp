@@ -261,6 +261,12 @@ struct RankedCandidate {
   double score = 0;
 };
 
+// The expected diameter in pixels of candidate c's fruit at its visible
+// median depth (its profile's typical diameter).
+double expected_diameter_px(const FruitBlob& c, const PipelineConfig& cfg, const Intrinsics& K) {
+  return profile_for(cfg.fruit, c.type).diameter_m * K.fx / c.depth_median_m;
+}
+
 // Whether most of c's visible part (over half) lies within a candidate with
 // a larger visible part: a part of that fruit, found again by another
 // search (the central window, the depth sphere).
@@ -292,8 +298,7 @@ std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candi
       // part: its size in the score is at least the expected fruit's disc
       // at its depth (target.min_expected_area), unless it is a part of a
       // larger candidate (the same fruit found twice).
-      const double d_px =
-          c.depth_median_m > 0 ? profile_for(cfg.fruit, c.type).diameter_m * f.K.fx / c.depth_median_m : 0.0;
+      const double d_px = c.depth_median_m > 0 ? expected_diameter_px(c, cfg, f.K) : 0.0;
       const double floor = part_of_larger(c, candidates) ? 0.0 : tc.min_expected_area * 0.25 * CV_PI * d_px * d_px;
       const double full = std::max(completed, floor);
       const double r = (e.center_px - centre).norm();
@@ -349,7 +354,7 @@ const FruitBlob* nearest_target(const std::vector<FruitBlob>& candidates, const 
                                 const Frame& f, const PipelineConfig& cfg, double& ratio) {
   const FruitBlob* nearest = nullptr;
   for (const auto& c : candidates) {
-    const double radius_px = 0.5 * profile_for(cfg.fruit, c.type).diameter_m * f.K.fx / c.depth_median_m;
+    const double radius_px = 0.5 * expected_diameter_px(c, cfg, f.K);
     std::vector<cv::Point> pts;
     cv::findNonZero(c.mask(c.bbox), pts);
     double d2 = std::numeric_limits<double>::infinity();

@@ -1,7 +1,8 @@
 // Target choice, step 4 (docs/method.md, "Target choice"): a candidate's
 // size in the score is at least the expected fruit's disc at its depth
-// (target.min_expected_area), since the quick ellipse completes a fruit that
-// shade or an occluder leaves only part of it segmented.
+// (target.min_expected_area), since the quick ellipse completes a fruit
+// segmented only in part (a shaded side, dark skin without depth) to that
+// part (docs/method.md, "The expected area in the score").
 #include <catch2/catch.hpp>
 
 #include "pipeline/ellipse_completion.hpp"
