@@ -77,6 +77,16 @@ struct SurfaceGrowConfig {
   int max_points = 2000;
   int min_points = 30;
   double edge_radii = 0.15;  // readings this near M's edge (in expected radii) stay out of the fit
+  // Inside an opaque sphere's silhouette every reading lies on its surface
+  // or in front of it: readings on the surface join M also when connected to
+  // it only through readings in front of the surface (a branch or leaf
+  // across the fruit) or holes, within the silhouette. false: only what
+  // touches M through the surface itself. A reading so joined must lie
+  // where its ray meets the sphere (within the tolerance along the ray;
+  // near the rim the surface runs along the ray, so a distance to the
+  // surface holds almost any depth there).
+  bool bridge_occluders = true;
+  double bridge_ray_tolerance = 1;  // that tolerance, in the surface's (tolerance_radii or the noise)
 };
 
 // Thin appendages of the visible fruit (fruit_appendages.hpp): an opening

@@ -73,6 +73,84 @@ double rms_residual(const std::vector<Eigen::Vector3d>& pts, const Sphere& s) {
   return std::sqrt(sum / std::max<size_t>(1, pts.size()));
 }
 
+// The range (m) along pixel (u, v)'s ray to the sphere's camera-side
+// surface, or none when the ray misses the sphere.
+std::optional<double> front_range(const Intrinsics& K, int u, int v, const Sphere& s) {
+  const Eigen::Vector3d d = backproject(K, u, v, 1.0).normalized();
+  const double b = d.dot(s.c), disc = b * b - (s.c.squaredNorm() - s.r * s.r);
+  if (disc <= 0 || b <= 0) return std::nullopt;
+  return b - std::sqrt(disc);
+}
+
+// How near the sphere's surface a reading at depth z must lie: a share of
+// the radius, or the sensor's noise at z where that is more.
+double surface_tolerance(const SurfaceGrowConfig& cfg, const Sphere& s, double z) {
+  return std::max(cfg.tolerance_radii * s.r, cfg.noise_sigmas * cfg.noise_per_m2 * z * z);
+}
+
+// The pixels of mask (8-connected) in a component that holds a pixel of seed.
+cv::Mat touching(const cv::Mat& mask, const cv::Mat& seed) {
+  cv::Mat labels;
+  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<uchar> keep(static_cast<size_t>(n), 0);
+  for (int v = 0; v < mask.rows; ++v) {
+    const uchar* m = seed.ptr<uchar>(v);
+    const int* l = labels.ptr<int>(v);
+    for (int u = 0; u < mask.cols; ++u)
+      if (m[u]) keep[static_cast<size_t>(l[u])] = 1;
+  }
+  keep[0] = 0;  // the background
+  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8UC1);
+  for (int v = 0; v < mask.rows; ++v) {
+    const int* l = labels.ptr<int>(v);
+    uchar* o = out.ptr<uchar>(v);
+    for (int u = 0; u < mask.cols; ++u)
+      if (keep[static_cast<size_t>(l[u])]) o[u] = 255;
+  }
+  return out;
+}
+
+// The pixels of `pieces` (work-sized) whose reading lies where their ray
+// meets the sphere's camera-side surface, within the tolerance along the
+// ray. Near the rim the surface runs along the ray, and a distance to the
+// surface holds any depth there; a piece joined across an occluder must
+// show the sphere where its depth says something.
+cv::Mat on_front_along_ray(const cv::Mat& pieces, const cv::Rect& work, const cv::Mat& depth_m, const Intrinsics& K,
+                           const Sphere& s, const SurfaceGrowConfig& cfg) {
+  cv::Mat out = cv::Mat::zeros(pieces.size(), CV_8UC1);
+  for (int v = 0; v < pieces.rows; ++v) {
+    const uchar* p = pieces.ptr<uchar>(v);
+    const float* z = depth_m.ptr<float>(v + work.y) + work.x;
+    uchar* o = out.ptr<uchar>(v);
+    for (int u = 0; u < pieces.cols; ++u) {
+      if (!p[u] || !(z[u] > 0)) continue;
+      const std::optional<double> front = front_range(K, u + work.x, v + work.y, s);
+      const double range = backproject(K, u + work.x, v + work.y, z[u]).norm();
+      if (front && std::abs(range - *front) <= cfg.bridge_ray_tolerance * surface_tolerance(cfg, s, z[u])) o[u] = 255;
+    }
+  }
+  return out;
+}
+
+// Marks (255) the pixels of `work` inside the sphere's silhouette whose
+// reading lies in front of its surface by more than the tolerance, or that
+// have no reading: what hides the fruit there, or the unknown. linked is
+// work-sized.
+void add_occluders_in_silhouette(cv::Mat& linked, const cv::Rect& work, const cv::Mat& depth_m, const Intrinsics& K,
+                                 const Sphere& s, const SurfaceGrowConfig& cfg) {
+  if (!(s.c.norm() > s.r)) return;  // the camera inside the sphere: no silhouette
+  for (int v = work.y; v < work.y + work.height; ++v) {
+    const float* z = depth_m.ptr<float>(v);
+    uchar* l = linked.ptr<uchar>(v - work.y) - work.x;
+    for (int u = work.x; u < work.x + work.width; ++u) {
+      if (l[u]) continue;
+      const std::optional<double> front = front_range(K, u, v, s);
+      if (!front) continue;  // outside the silhouette
+      if (!(z[u] > 0) || backproject(K, u, v, z[u]).norm() < *front - surface_tolerance(cfg, s, z[u])) l[u] = 255;
+    }
+  }
+}
+
 }  // namespace
 
 FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const Intrinsics& K,
@@ -115,27 +193,22 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
     for (int u = box.x; u < box.x + box.width; ++u) {
       if (g[u] || t[u] || !(z[u] > 0)) continue;
       const Eigen::Vector3d q = backproject(K, u, v, z[u]);
-      const double tol = std::max(cfg.tolerance_radii * s->r, cfg.noise_sigmas * cfg.noise_per_m2 * double(z[u]) * z[u]);
-      if (q.z() < s->c.z() && std::abs((q - s->c).norm() - s->r) <= tol) g[u] = 255;
+      if (q.z() < s->c.z() && std::abs((q - s->c).norm() - s->r) <= surface_tolerance(cfg, *s, z[u])) g[u] = 255;
     }
   }
   // Only what touches M: a neighbour's surface grazing the sphere does not.
-  cv::Mat grown_work = grown(work), labels;
-  const int n = cv::connectedComponents(grown_work, labels, 8, CV_32S);
-  std::vector<uchar> keep(static_cast<size_t>(n), 0);
+  // With bridge_occluders, through what hides the fruit's surface inside its
+  // silhouette too (a branch across the fruit leaves its pieces apart).
+  cv::Mat grown_work = grown(work);
   const cv::Mat m_work = blob.mask(work);
-  for (int v = 0; v < work.height; ++v) {
-    const uchar* m = m_work.ptr<uchar>(v);
-    const int* l = labels.ptr<int>(v);
-    for (int u = 0; u < work.width; ++u)
-      if (m[u]) keep[static_cast<size_t>(l[u])] = 1;
+  cv::Mat kept = touching(grown_work, m_work);
+  if (cfg.bridge_occluders) {
+    cv::Mat linked = grown_work.clone();
+    add_occluders_in_silhouette(linked, work, depth_m, K, *s, cfg);
+    const cv::Mat bridged = touching(linked, m_work) & grown_work & ~kept;
+    kept |= on_front_along_ray(bridged, work, depth_m, K, *s, cfg);
   }
-  for (int v = 0; v < work.height; ++v) {
-    uchar* g = grown_work.ptr<uchar>(v);
-    const int* l = labels.ptr<int>(v);
-    for (int u = 0; u < work.width; ++u)
-      if (g[u] && !keep[static_cast<size_t>(l[u])]) g[u] = 0;
-  }
+  kept.copyTo(grown_work);
   FruitBlob out = blob;
   out.mask = grown;
   out.bbox = cv::boundingRect(grown);

@@ -2,10 +2,13 @@
 // docs/method.md "The visible fruit grown on its surface"): the colour
 // windows miss a bicolour apple's yellow band; its depth is the apple's, so
 // the band joins M. A leaf in front of the apple and a touching neighbour
-// do not; nor does anything when the key is off.
+// do not; nor does anything when the key is off. A branch across the apple
+// parts its surface: the piece beyond joins through the branch (step 4 of
+// that section), and nothing behind the apple does.
 #include <catch2/catch.hpp>
 
 #include <random>
+#include <tuple>
 
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_surface_grow.hpp"
@@ -116,4 +119,47 @@ TEST_CASE("without depth, or with the key off, the mask stays as found", "[fruit
   const cv::Mat flat(240, 320, CV_32FC1, cv::Scalar(0.8f));
   cfg.enabled = false;
   CHECK(cv::countNonZero(grow_on_surface(blob, flat, K, fruit, {}, cfg).mask != blob.mask) == 0);
+}
+
+TEST_CASE("the apple's piece beyond a branch across it joins through the branch; off, it stays out", "[fruit][grow]") {
+  std::mt19937 rng(5);
+  // Depth noise 0.002 z^2 (sigma, m) on the D435-like camera, 0.001 z^2 on
+  // the time-of-flight one. Beyond about 0.003 z^2 at 1.2 m the sphere's
+  // centre, fitted to one side of the fruit, slides by 5-8 mm and the far
+  // piece joins only in part (docs/method.md).
+  for (const auto& [K, z, noise] : {std::tuple{centred_camera(640, 480, 615), 0.7, 0.002},
+                                    std::tuple{centred_camera(1280, 720, 917), 1.2, 0.001}}) {
+    RayScene s;
+    s.K = K;
+    s.background_z = z + 0.8;
+    const Eigen::Vector3d c = backproject(K, 0.5 * K.width, 0.5 * K.height, z);
+    s.ellipsoids.push_back({c, {0.037, 0.037, 0.037}, kRed});
+    // A fruit behind the apple's rim and a branch 2 cm in front of it, across its centre.
+    s.ellipsoids.push_back({c + Eigen::Vector3d(0.06, -0.03, 0.06), {0.037, 0.037, 0.037}, kRed});
+    s.cylinders.push_back({c + Eigen::Vector3d(-0.2, -0.2, -0.06), c + Eigen::Vector3d(0.2, 0.2, -0.06), 0.01, {50, 60, 75}});
+    Rendered r = render(s);
+    add_depth_noise(r.frame.depth_m, rng, noise);
+    const cv::Mat apple = r.ids == 0;
+    // The colour found the side below the branch only.
+    FruitBlob blob;
+    blob.type = FruitType::Apple;
+    blob.mask = apple.clone();
+    for (int v = 0; v < K.height; ++v)
+      for (int u = 0; u < K.width; ++u)
+        if (u - 0.5 * K.width > v - 0.5 * K.height) blob.mask.at<uchar>(v, u) = 0;
+    blob.bbox = cv::boundingRect(blob.mask);
+    blob.area_px = cv::countNonZero(blob.mask);
+    blob.depth_median_m = z - 0.025;
+    PipelineConfig cfg;
+    const FruitBlob on = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {}, cfg.fruit.surface_grow);
+    cfg.fruit.surface_grow.bridge_occluders = false;
+    const FruitBlob off = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {}, cfg.fruit.surface_grow);
+    const double n = cv::countNonZero(apple);
+    INFO("camera " << K.width << "x" << K.height << ": recall on " << cv::countNonZero(on.mask & apple) / n << ", off "
+                   << cv::countNonZero(off.mask & apple) / n);
+    CHECK(cv::countNonZero(off.mask & apple) < 0.7 * n);  // the branch parts the pieces
+    CHECK(cv::countNonZero(on.mask & apple) >= 0.95 * n);
+    // Neither the branch, the fruit behind nor the background joins.
+    CHECK(cv::countNonZero(on.mask & ~apple) <= 0.01 * n);
+  }
 }
