@@ -59,6 +59,7 @@ template <class F> void visit(SurfaceGrowConfig& c, F&& f) {
   f("enabled", c.enabled); f("max_rms_radii", c.max_rms_radii);
   f("tolerance_radii", c.tolerance_radii); f("noise_per_m2", c.noise_per_m2); f("noise_sigmas", c.noise_sigmas);
   f("max_points", c.max_points); f("min_points", c.min_points); f("edge_radii", c.edge_radii);
+  f("sliver_min_points", c.sliver_min_points);
   f("bridge_occluders", c.bridge_occluders); f("bridge_ray_tolerance", c.bridge_ray_tolerance);
 }
 template <class F> void visit(AppendageConfig& c, F&& f) {

@@ -77,6 +77,10 @@ struct SurfaceGrowConfig {
   int max_points = 2000;
   int min_points = 30;
   double edge_radii = 0.15;  // readings this near M's edge (in expected radii) stay out of the fit
+  // unless fewer than min_points lie inside: then every reading of M enters
+  // the fit, when there are at least sliver_min_points (a visible sliver
+  // between occluders has no inside; 0: no growth then).
+  int sliver_min_points = 10;
   // Inside an opaque sphere's silhouette every reading lies on its surface
   // or in front of it: readings on the surface join M also when connected to
   // it only through readings in front of the surface (a branch or leaf

@@ -159,8 +159,14 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
   if (!cfg.enabled || blob.mask.empty() || depth_m.size() != blob.mask.size()) return blob;
   const FruitProfile& p = profile_for(fruit, blob.type);
   const double edge_px = cfg.edge_radii * 0.5 * p.diameter_m * K.fx / std::max(1e-6, blob.depth_median_m);
-  const std::vector<Eigen::Vector3d> pts = mask_points(blob, depth_m, K, cfg.max_points, edge_px);
-  if (static_cast<int>(pts.size()) < cfg.min_points) return blob;
+  std::vector<Eigen::Vector3d> pts = mask_points(blob, depth_m, K, cfg.max_points, edge_px);
+  // A sliver between occluders has no inside: all its readings, or none.
+  if (static_cast<int>(pts.size()) < cfg.min_points && cfg.sliver_min_points > 0) {
+    pts = mask_points(blob, depth_m, K, cfg.max_points, 0);
+    if (static_cast<int>(pts.size()) < cfg.sliver_min_points) return blob;
+  } else if (static_cast<int>(pts.size()) < cfg.min_points) {
+    return blob;
+  }
   // The radius: the profile's typical one, or the visible part's half
   // extent when that is larger, within the plausible range.
   const double extent_r = 0.5 * std::max(blob.bbox.width, blob.bbox.height) * blob.depth_median_m / K.fx;

@@ -163,3 +163,34 @@ TEST_CASE("the apple's piece beyond a branch across it joins through the branch;
     CHECK(cv::countNonZero(on.mask & ~apple) <= 0.01 * n);
   }
 }
+
+TEST_CASE("a sliver of the apple with no inside still grows over the apple's surface; off, it stays", "[fruit][grow]") {
+  std::mt19937 rng(8);
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const double z = 1.2;  // the expected radius is ~19 px, the edge band ~3 px
+  RayScene s;
+  s.K = K;
+  s.background_z = z + 0.8;
+  s.ellipsoids.push_back({backproject(K, 320, 240, z), {0.037, 0.037, 0.037}, kRed});
+  Rendered r = render(s);
+  add_depth_noise(r.frame.depth_m, rng, 0.002);
+  const cv::Mat apple = r.ids == 0;
+  // The colour found a 5 px strip across it (two branches hid the rest of its colour).
+  FruitBlob blob;
+  blob.type = FruitType::Apple;
+  blob.mask = cv::Mat::zeros(apple.size(), CV_8UC1);
+  apple(cv::Rect(0, 238, 640, 5)).copyTo(blob.mask(cv::Rect(0, 238, 640, 5)));
+  blob.bbox = cv::boundingRect(blob.mask);
+  blob.area_px = cv::countNonZero(blob.mask);
+  blob.depth_median_m = z - 0.035;
+  PipelineConfig cfg;
+  const FruitBlob on = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {}, cfg.fruit.surface_grow);
+  cfg.fruit.surface_grow.sliver_min_points = 0;
+  const FruitBlob off = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {}, cfg.fruit.surface_grow);
+  const double n = cv::countNonZero(apple);
+  INFO("strip " << blob.area_px << " px; recall on " << cv::countNonZero(on.mask & apple) / n << ", off "
+                << cv::countNonZero(off.mask & apple) / n);
+  CHECK(cv::countNonZero(off.mask != blob.mask) == 0);
+  CHECK(cv::countNonZero(on.mask & apple) >= 0.9 * n);
+  CHECK(cv::countNonZero(on.mask & ~apple) <= 0.01 * n);
+}
