@@ -167,7 +167,7 @@ template <class F> void visit(TargetChoiceConfig& c, F&& f) {
   f("centre_window_share", c.centre_window_share); f("centre_sphere", c.centre_sphere);
   f("centre_sphere_min_support_disc", c.centre_sphere_min_support_disc);
   f("centre_sphere_max_points", c.centre_sphere_max_points);
-  f("centre_sphere_nearest_centre", c.centre_sphere_nearest_centre);
+  f("centre_sphere_nearest_centre", c.centre_sphere_nearest_centre); f("centre_sphere_max_rms_vs_plane", c.centre_sphere_max_rms_vs_plane);
   f("centre_depthless", c.centre_depthless);
 }
 template <class F> void visit(LineSupportConfig& c, F&& f) {

@@ -660,6 +660,10 @@ struct TargetChoiceConfig {
   double centre_sphere_min_support_disc = 0.15;
   int centre_sphere_max_points = 2000;
   bool centre_sphere_nearest_centre = false;
+  // and a fit clearly better than a plane's: rms at most this share of the
+  // plane's (fruit.request_sphere's 0.7 took a leaf clump at the centre for
+  // a fruit; docs/method.md, "Target choice").
+  double centre_sphere_max_rms_vs_plane = 0.5;
   // And, before it, a ripe-coloured blob of the central window without any
   // depth reading that holds the centre pixel (a fruit nearer than the
   // sensor's minimum range), when no candidate holds it.

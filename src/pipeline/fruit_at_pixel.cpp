@@ -449,6 +449,7 @@ FruitSegmentationConfig centre_sphere_config(const FruitSegmentationConfig& frui
   c.request_sphere.min_support_disc = target.centre_sphere_min_support_disc;
   c.request_sphere.max_points = target.centre_sphere_max_points;
   c.request_sphere.nearest_centre = target.centre_sphere_nearest_centre;
+  c.request_sphere.max_rms_vs_plane = target.centre_sphere_max_rms_vs_plane;
   return c;
 }
 
