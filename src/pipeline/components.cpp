@@ -36,4 +36,25 @@ Components connected_components(const cv::Mat& mask) {
   return out;
 }
 
+cv::Mat components_touching(const cv::Mat& mask, const cv::Mat& seed) {
+  CV_Assert(mask.type() == CV_8UC1 && seed.type() == CV_8UC1 && seed.size() == mask.size());
+  cv::Mat labels;
+  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<uchar> keep(static_cast<size_t>(n), 0);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    const uchar* s = seed.ptr<uchar>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (l[c] > 0 && s[c]) keep[static_cast<size_t>(l[c])] = 1;
+  }
+  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8UC1);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    uchar* o = out.ptr<uchar>(r);
+    for (int c = 0; c < labels.cols; ++c)
+      if (keep[static_cast<size_t>(l[c])]) o[c] = 255;
+  }
+  return out;
+}
+
 }  // namespace pushview

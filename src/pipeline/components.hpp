@@ -29,4 +29,8 @@ struct Components {
 // `mask` CV_8UC1, non-zero = foreground; 8-connectivity.
 Components connected_components(const cv::Mat& mask);
 
+// The pixels (255) of mask's 8-connected components that hold a non-zero
+// pixel of seed (of mask's size): the pieces a seed reaches.
+cv::Mat components_touching(const cv::Mat& mask, const cv::Mat& seed);
+
 }  // namespace pushview

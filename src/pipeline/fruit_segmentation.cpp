@@ -513,26 +513,12 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
     uchar* o = seed_box.ptr<uchar>(r);
     for (int c = 0; c < box.width; ++c) o[c] = in[std::min((box.x + c) / kScale, cand.small_mask.cols - 1)];
   }
-  cv::Mat labels;
-  const int n = cv::connectedComponents(local, labels, 8, CV_32S);
-  std::vector<uchar> keep(static_cast<size_t>(n), 0);
-  for (int r = 0; r < labels.rows; ++r) {
-    const int* lr = labels.ptr<int>(r);
-    const uchar* sr = seed_box.ptr<uchar>(r);
-    for (int c = 0; c < labels.cols; ++c)
-      if (lr[c] > 0 && sr[c]) keep[static_cast<size_t>(lr[c])] = 1;
-  }
   FruitBlob blob;
   blob.type = cand.type;
   blob.band = cand.band;
   blob.mask = cv::Mat::zeros(hsv.size(), CV_8UC1);
   cv::Mat mbox = blob.mask(box);
-  for (int r = 0; r < labels.rows; ++r) {
-    const int* lr = labels.ptr<int>(r);
-    uchar* o = mbox.ptr<uchar>(r);
-    for (int c = 0; c < labels.cols; ++c)
-      if (lr[c] > 0 && keep[static_cast<size_t>(lr[c])]) o[c] = 255;
-  }
+  components_touching(local, seed_box).copyTo(mbox);
   fill_small_holes(mbox, cfg.max_hole_fraction);
   blob.area_px = cv::countNonZero(mbox);
   if (blob.area_px < cfg.min_blob_area_px) return blob;

@@ -3,6 +3,8 @@
 // surface").
 #include "pipeline/fruit_surface_grow.hpp"
 
+#include "pipeline/components.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -88,28 +90,6 @@ double surface_tolerance(const SurfaceGrowConfig& cfg, const Sphere& s, double z
   return std::max(cfg.tolerance_radii * s.r, cfg.noise_sigmas * cfg.noise_per_m2 * z * z);
 }
 
-// The pixels of mask (8-connected) in a component that holds a pixel of seed.
-cv::Mat touching(const cv::Mat& mask, const cv::Mat& seed) {
-  cv::Mat labels;
-  const int n = cv::connectedComponents(mask, labels, 8, CV_32S);
-  std::vector<uchar> keep(static_cast<size_t>(n), 0);
-  for (int v = 0; v < mask.rows; ++v) {
-    const uchar* m = seed.ptr<uchar>(v);
-    const int* l = labels.ptr<int>(v);
-    for (int u = 0; u < mask.cols; ++u)
-      if (m[u]) keep[static_cast<size_t>(l[u])] = 1;
-  }
-  keep[0] = 0;  // the background
-  cv::Mat out = cv::Mat::zeros(mask.size(), CV_8UC1);
-  for (int v = 0; v < mask.rows; ++v) {
-    const int* l = labels.ptr<int>(v);
-    uchar* o = out.ptr<uchar>(v);
-    for (int u = 0; u < mask.cols; ++u)
-      if (keep[static_cast<size_t>(l[u])]) o[u] = 255;
-  }
-  return out;
-}
-
 // The pixels of `pieces` (work-sized) whose reading lies where their ray
 // meets the sphere's camera-side surface, within the tolerance along the
 // ray. Near the rim the surface runs along the ray, and a distance to the
@@ -160,12 +140,11 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
   const FruitProfile& p = profile_for(fruit, blob.type);
   const double edge_px = cfg.edge_radii * 0.5 * p.diameter_m * K.fx / std::max(1e-6, blob.depth_median_m);
   std::vector<Eigen::Vector3d> pts = mask_points(blob, depth_m, K, cfg.max_points, edge_px);
-  // A sliver between occluders has no inside: all its readings, or none.
-  if (static_cast<int>(pts.size()) < cfg.min_points && cfg.sliver_min_points > 0) {
+  if (static_cast<int>(pts.size()) < cfg.min_points) {
+    // A sliver between occluders has no inside: all its readings, or none.
+    if (cfg.sliver_min_points <= 0) return blob;
     pts = mask_points(blob, depth_m, K, cfg.max_points, 0);
     if (static_cast<int>(pts.size()) < cfg.sliver_min_points) return blob;
-  } else if (static_cast<int>(pts.size()) < cfg.min_points) {
-    return blob;
   }
   // The radius: the profile's typical one, or the visible part's half
   // extent when that is larger, within the plausible range.
@@ -207,11 +186,11 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
   // silhouette too (a branch across the fruit leaves its pieces apart).
   cv::Mat grown_work = grown(work);
   const cv::Mat m_work = blob.mask(work);
-  cv::Mat kept = touching(grown_work, m_work);
+  cv::Mat kept = components_touching(grown_work, m_work);
   if (cfg.bridge_occluders) {
     cv::Mat linked = grown_work.clone();
     add_occluders_in_silhouette(linked, work, depth_m, K, *s, cfg);
-    const cv::Mat bridged = touching(linked, m_work) & grown_work & ~kept;
+    const cv::Mat bridged = components_touching(linked, m_work) & grown_work & ~kept;
     kept |= on_front_along_ray(bridged, work, depth_m, K, *s, cfg);
   }
   kept.copyTo(grown_work);
