@@ -155,6 +155,11 @@ template <class F> void visit(PushConfig& c, F&& f) {
   f("tool_angle_rad", c.tool_angle_rad); f("robot_base_m", c.robot_base_m);
   f("min_distance_m", c.min_distance_m); f("away_from_fruit", c.away_from_fruit);
 }
+template <class F> void visit(SphereCompletionConfig& c, F&& f) {
+  f("enabled", c.enabled); f("lemons", c.lemons); f("max_rms_vs_plane", c.max_rms_vs_plane);
+  f("min_points", c.min_points); f("min_radius_share", c.min_radius_share);
+  f("max_radius_share", c.max_radius_share); f("trim_radius_share", c.trim_radius_share);
+}
 template <class F> void visit(FreeSpaceConfig& c, F&& f) {
   f("enabled", c.enabled); f("margin_radii", c.margin_radii); f("noise_per_m2", c.noise_per_m2);
 }
@@ -178,7 +183,7 @@ template <class F> void visit(LineSupportConfig& c, F&& f) {
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse);
-  f("completion_guard", c.completion_guard); f("free_space", c.free_space); f("occluder", c.occluder);
+  f("completion_guard", c.completion_guard); f("sphere_completion", c.sphere_completion); f("free_space", c.free_space); f("occluder", c.occluder);
   f("view_gradient", c.view_gradient); f("colour_constancy", c.colour_constancy);
   f("branch", c.branch); f("branch_depth", c.branch_depth); f("hough2d", c.hough2d); f("hough3d", c.hough3d);
   f("line_support", c.line_support); f("ransac", c.ransac);

@@ -381,6 +381,24 @@ struct CompletionGuardConfig {
   double size_tolerance = 0.1;
 };
 
+// After the completion of Sec. IV-B: the completed mask widened to the
+// silhouette of the depth sphere through the visible fruit, when that
+// sphere fits much better than a plane and has a fruit's radius
+// (sphere_completion.hpp; docs/method.md, "The depth sphere's silhouette"),
+// and cut beyond a wider one. Lemons are no spheres: off for them unless `lemons`. enabled = false:
+// the estimator's mask as it is.
+struct SphereCompletionConfig {
+  bool enabled = true;
+  bool lemons = false;
+  double max_rms_vs_plane = 0.25;
+  int min_points = 30;
+  double min_radius_share = 0.8;  // of the profile's smallest radius
+  double max_radius_share = 1.0;  // of its largest
+  // The estimator's mask beyond the silhouette of a sphere this many times
+  // the fitted radius is cut (an over-grown completion); 0: kept.
+  double trim_radius_share = 1.2;
+};
+
 // Sec. IV-B, after the completion: a pixel outside the visible fruit whose
 // depth reading lies behind the fruit (beyond its median visible depth by
 // margin_radii fruit radii plus noise_per_m2 z^2) shows what is behind the
@@ -675,6 +693,7 @@ struct PipelineConfig {
   RoiConfig roi;
   EllipseCompletionConfig ellipse;
   CompletionGuardConfig completion_guard;
+  SphereCompletionConfig sphere_completion;
   FreeSpaceConfig free_space;
   OccluderMaskConfig occluder;
   ViewGradientConfig view_gradient;

@@ -144,8 +144,10 @@ TEST_CASE("the size guard replaces a completion outside the profile's plausible 
   CHECK(std::abs(guarded.fruit->size_m.maxCoeff() - true_d) / true_d < 0.1);
   CHECK(iou(guarded.fruit->mask_full, ellipse.fruit->mask_full) > 0.99);
 
-  // Without the guard the overshoot stays.
+  // Without the guard the overshoot stays (the depth sphere's silhouette,
+  // which would cut it too, off: this is the guard's case).
   cfg.completion_guard.enabled = false;
+  cfg.sphere_completion.enabled = false;
   const PipelineResult unguarded = run_pipeline(r.frame, cfg, overshoot);
   REQUIRE(unguarded.fruit.has_value());
   CHECK(unguarded.fruit->size_m.maxCoeff() > 1.8 * true_d);

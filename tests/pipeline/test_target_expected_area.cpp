@@ -36,6 +36,10 @@ TEST_CASE("a fruit only partly segmented is not outweighed by its smaller comple
   PipelineConfig cfg;
   cfg.fruit_type = FruitType::Apple;
   cfg.target.branch_weight = 1;  // the area term alone
+  // The depth sphere's silhouette would complete the shaded apple's lit
+  // cap too (docs/method.md, "The depth sphere's silhouette"); off, so that
+  // the expected area alone is tested.
+  cfg.sphere_completion.enabled = false;
   const EllipseCompletion ellipse(cfg.ellipse);
   CHECK(chosen_object(run_pipeline(r.frame, cfg, ellipse), r.ids, {0, 1}) == 0);
   // The completed area alone: the whole apple outweighs the hidden one.
