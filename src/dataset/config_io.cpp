@@ -159,6 +159,7 @@ template <class F> void visit(SphereCompletionConfig& c, F&& f) {
   f("enabled", c.enabled); f("lemons", c.lemons); f("max_rms_vs_plane", c.max_rms_vs_plane);
   f("min_points", c.min_points); f("min_radius_share", c.min_radius_share);
   f("max_radius_share", c.max_radius_share); f("trim_radius_share", c.trim_radius_share);
+  f("trim_max_rms_vs_plane", c.trim_max_rms_vs_plane);
 }
 template <class F> void visit(FreeSpaceConfig& c, F&& f) {
   f("enabled", c.enabled); f("margin_radii", c.margin_radii); f("noise_per_m2", c.noise_per_m2);

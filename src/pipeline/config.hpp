@@ -395,8 +395,12 @@ struct SphereCompletionConfig {
   double min_radius_share = 0.8;  // of the profile's smallest radius
   double max_radius_share = 1.0;  // of its largest
   // The estimator's mask beyond the silhouette of a sphere this many times
-  // the fitted radius is cut (an over-grown completion); 0: kept.
+  // the fitted radius is cut (an over-grown completion); 0: kept. The cut
+  // asks less of the fit (rms at most trim_max_rms_vs_plane of the plane's):
+  // a neighbour's strip in the visible mask spoils the fit's rms, and the
+  // cut only takes what lies well beyond the fruit.
   double trim_radius_share = 1.2;
+  double trim_max_rms_vs_plane = 0.5;
 };
 
 // Sec. IV-B, after the completion: a pixel outside the visible fruit whose

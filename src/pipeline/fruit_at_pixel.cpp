@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -395,15 +396,20 @@ std::optional<Found> first_accepted(const std::vector<Sphere>& hypotheses, const
   return best;
 }
 
-FruitType type_by_colour(const cv::Mat& hsv, const cv::Mat& mask, const FruitSegmentationConfig& cfg,
-                         const std::vector<FruitType>& types) {
+// The type whose windows hold most of the mask's pixels, and whether that
+// type's ripe windows hold most of them (else the type is a guess: the
+// green windows of the types overlap).
+std::pair<FruitType, bool> type_by_colour(const cv::Mat& hsv, const cv::Mat& mask, const FruitSegmentationConfig& cfg,
+                                          const std::vector<FruitType>& types) {
   FruitType best = types.front();
   int best_count = -1;
   for (FruitType t : types) {
     const int count = cv::countNonZero(colour_windows(hsv, cfg, {t}, false) & mask);
     if (count > best_count) best = t, best_count = count;
   }
-  return best;
+  cv::Mat ripe = cv::Mat::zeros(hsv.size(), CV_8UC1);
+  for (const FruitProfile* p : ripe_profiles(cfg, best, false)) ripe |= band_mask(hsv, window_of(*p));
+  return {best, 2 * cv::countNonZero(ripe & mask) > cv::countNonZero(mask)};
 }
 
 }  // namespace
@@ -438,7 +444,11 @@ std::optional<FruitBlob> fruit_sphere_at(const cv::Mat& hsv, const cv::Mat& dept
   FruitBlob b;
   b.mask = found->mask;
   measure_blob(b, win, depth_m, cfg);
-  b.type = type ? *type : type_by_colour(hsv(b.bbox), b.mask(b.bbox), cfg, search.types);
+  if (type) {
+    b.type = *type;
+  } else {
+    std::tie(b.type, b.type_known) = type_by_colour(hsv(b.bbox), b.mask(b.bbox), cfg, search.types);
+  }
   b.band = window_of(profile_for(cfg, b.type));
   b.score = b.area_px;
   return b;

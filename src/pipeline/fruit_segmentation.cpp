@@ -541,6 +541,7 @@ std::vector<FruitBlob> split_cluster(const FruitBlob& cluster, const cv::Rect& b
   for (const cv::Mat& part : parts) {
     FruitBlob b;
     b.type = cluster.type;
+    b.type_known = cluster.type_known;
     b.band = cluster.band;
     b.mask = cv::Mat::zeros(cluster.mask.size(), CV_8UC1);
     part.copyTo(b.mask(box));
@@ -642,6 +643,7 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
     // A cluster's parts are measured one by one.
     if (!c.cluster && b.area_px < min_blob_area(*c.profile, K.fx, b.depth_median_m, cfg)) continue;
     b.score = c.score;
+    b.type_known = type.has_value() || !c.green;
     taken.push_back(c.small_bbox);
     std::vector<FruitBlob> found;
     if (c.cluster) found = split_cluster(b, box, depth_m, K, *c.profile, cfg);

@@ -33,6 +33,9 @@ struct FruitBlob {
   double depth_median_m = 0;  // D_f: median depth of the segmented pixels
   HueBand band;
   double score = 0;  // area weighted by centrality, the first ranking of candidates
+  // false: the type is a guess. Without a requested type the green window
+  // searched is the apple's, which also holds unripe lemons and oranges.
+  bool type_known = true;
 };
 
 const FruitProfile& profile_for(const FruitSegmentationConfig& cfg, FruitType t);

@@ -2,11 +2,14 @@
 // sphere_completion.hpp; docs/method.md, "The depth sphere's silhouette").
 #include "pipeline/sphere_completion.hpp"
 
+#include <algorithm>
+
 namespace pushview {
 
-bool sphere_fit_trusted(const SphereFit& fit, const FruitProfile& profile, const SphereCompletionConfig& cfg) {
+bool sphere_fit_trusted(const SphereFit& fit, const FruitProfile& profile, const SphereCompletionConfig& cfg,
+                        double max_rms_vs_plane) {
   if (!fit.valid || fit.points < cfg.min_points || !(fit.plane_rms_m > 0)) return false;
-  if (fit.rms_m > cfg.max_rms_vs_plane * fit.plane_rms_m) return false;
+  if (fit.rms_m > max_rms_vs_plane * fit.plane_rms_m) return false;
   return fit.radius_m >= cfg.min_radius_share * 0.5 * profile.min_diameter_m &&
          fit.radius_m <= cfg.max_radius_share * 0.5 * profile.max_diameter_m;
 }
@@ -31,13 +34,14 @@ cv::Mat sphere_silhouette(const SphereFit& fit, const Intrinsics& K, const cv::R
 
 void widen_to_sphere(cv::Mat& full_roi, const cv::Rect& roi, const cv::Mat& visible_mask, const cv::Rect& box,
                      const cv::Mat& depth_m, const Intrinsics& K, const FruitProfile& profile,
-                     const SphereCompletionConfig& cfg) {
+                     const SphereCompletionConfig& cfg, bool type_known) {
   const SphereFit fit = fit_depth_sphere(visible_mask, depth_m, box, K);
-  if (!sphere_fit_trusted(fit, profile, cfg)) return;
   // An estimator that grew the fruit over a neighbour or a leaf: what lies
   // well beyond the sphere is not this fruit.
-  if (cfg.trim_radius_share > 0) full_roi &= sphere_silhouette(fit, K, roi, cfg.trim_radius_share);
-  full_roi |= sphere_silhouette(fit, K, roi);
+  const double trim_max = type_known ? cfg.trim_max_rms_vs_plane : std::min(cfg.trim_max_rms_vs_plane, cfg.max_rms_vs_plane);
+  if (cfg.trim_radius_share > 0 && sphere_fit_trusted(fit, profile, cfg, trim_max))
+    full_roi &= sphere_silhouette(fit, K, roi, cfg.trim_radius_share);
+  if (sphere_fit_trusted(fit, profile, cfg, cfg.max_rms_vs_plane)) full_roi |= sphere_silhouette(fit, K, roi);
 }
 
 }  // namespace pushview

@@ -197,6 +197,31 @@ TEST_CASE("green apples are found among leaves of their hue by depth shape; leav
   }
 }
 
+TEST_CASE("a green fruit's type is a guess unless the type is requested; a red apple's is not", "[fruit][colour]") {
+  // The green window searched without a requested type is the apple's, and
+  // it also holds unripe lemons and oranges (FruitBlob::type_known).
+  const Intrinsics K = d435();
+  RayScene s;
+  s.K = K;
+  s.background_z = 2.2;
+  s.background = kLeafGreen;
+  s.ellipsoids.push_back({backproject(K, 0.3 * K.width, 0.5 * K.height, 0.65), {0.036, 0.036, 0.036}, kGreenApple});
+  s.ellipsoids.push_back({backproject(K, 0.7 * K.width, 0.5 * K.height, 0.65), {0.036, 0.036, 0.036}, kRedApple});
+  const Rendered r = render(s);
+  cv::Mat hsv;
+  cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+  const PipelineConfig cfg;
+  auto known = [&](std::optional<FruitType> type, int object) -> std::optional<bool> {
+    for (const auto& b : segment_fruit_candidates(hsv, r.frame.depth_m, K, cfg.fruit, type, 64))
+      if (cv::countNonZero(b.mask & (r.ids == object)) > 0.8 * b.area_px) return b.type_known;
+    return std::nullopt;
+  };
+  CHECK(known(std::nullopt, 0) == std::optional<bool>(false));
+  CHECK(known(std::nullopt, 1) == std::optional<bool>(true));
+  CHECK(known(FruitType::Apple, 0) == std::optional<bool>(true));
+  CHECK(known(FruitType::Apple, 1) == std::optional<bool>(true));
+}
+
 TEST_CASE("a flat fruit-coloured disc and a ball twice a fruit's size are not fruit", "[fruit][decoy]") {
   RayScene s;
   s.K = d435();

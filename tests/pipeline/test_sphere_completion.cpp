@@ -159,6 +159,7 @@ TEST_CASE("a flat leaf, a ball larger than any fruit and the rule switched off l
   apple.ellipsoids[0] = {centre_m, {0.037, 0.037, 0.037}, cv::Vec3b{40, 30, 185}};
   SphereCompletionConfig off;
   off.max_rms_vs_plane = 0;  // no fit is trusted
+  off.trim_max_rms_vs_plane = 0;
   CHECK(unchanged(apple, off));
   CHECK_FALSE(unchanged(apple, SphereCompletionConfig{}));  // the same apple with the rule
 }
@@ -172,17 +173,21 @@ TEST_CASE("the sphere is trusted only with a fruit's radius and a clear lead ove
   fit.rms_m = 0.001;
   fit.plane_rms_m = 0.006;
   const SphereCompletionConfig cfg;
-  CHECK(sphere_fit_trusted(fit, p, cfg));
+  CHECK(sphere_fit_trusted(fit, p, cfg, cfg.max_rms_vs_plane));
   SphereFit flat = fit;
   flat.rms_m = 0.3 * fit.plane_rms_m;
-  CHECK_FALSE(sphere_fit_trusted(flat, p, cfg));
+  CHECK_FALSE(sphere_fit_trusted(flat, p, cfg, cfg.max_rms_vs_plane));
+  CHECK(sphere_fit_trusted(flat, p, cfg, cfg.trim_max_rms_vs_plane));  // enough for the cut
+  SphereFit flatter = fit;
+  flatter.rms_m = 0.6 * fit.plane_rms_m;
+  CHECK_FALSE(sphere_fit_trusted(flatter, p, cfg, cfg.trim_max_rms_vs_plane));
   SphereFit small = fit;
   small.radius_m = 0.7 * 0.5 * p.min_diameter_m;
-  CHECK_FALSE(sphere_fit_trusted(small, p, cfg));
+  CHECK_FALSE(sphere_fit_trusted(small, p, cfg, cfg.max_rms_vs_plane));
   SphereFit large = fit;
   large.radius_m = 1.05 * 0.5 * p.max_diameter_m;
-  CHECK_FALSE(sphere_fit_trusted(large, p, cfg));
+  CHECK_FALSE(sphere_fit_trusted(large, p, cfg, cfg.max_rms_vs_plane));
   SphereFit few = fit;
   few.points = cfg.min_points - 1;
-  CHECK_FALSE(sphere_fit_trusted(few, p, cfg));
+  CHECK_FALSE(sphere_fit_trusted(few, p, cfg, cfg.max_rms_vs_plane));
 }
