@@ -184,7 +184,8 @@ template <class F> void visit(LineSupportConfig& c, F&& f) {
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse);
-  f("completion_guard", c.completion_guard); f("sphere_completion", c.sphere_completion); f("free_space", c.free_space); f("occluder", c.occluder);
+  f("completion_guard", c.completion_guard); f("sphere_completion", c.sphere_completion);
+  f("free_space", c.free_space); f("occluder", c.occluder);
   f("view_gradient", c.view_gradient); f("colour_constancy", c.colour_constancy);
   f("branch", c.branch); f("branch_depth", c.branch_depth); f("hough2d", c.hough2d); f("hough3d", c.hough3d);
   f("line_support", c.line_support); f("ransac", c.ransac);

@@ -383,10 +383,10 @@ struct CompletionGuardConfig {
 
 // After the completion of Sec. IV-B: the completed mask widened to the
 // silhouette of the depth sphere through the visible fruit, when that
-// sphere fits much better than a plane and has a fruit's radius
-// (sphere_completion.hpp; docs/method.md, "The depth sphere's silhouette"),
-// and cut beyond a wider one. Lemons are no spheres: off for them unless `lemons`. enabled = false:
-// the estimator's mask as it is.
+// sphere fits much better than a plane and has a fruit's radius, and cut
+// beyond a wider one (sphere_completion.hpp; docs/method.md, "The depth
+// sphere's silhouette"). Lemons are no spheres: off for them unless
+// `lemons`. enabled = false: the estimator's mask as it is.
 struct SphereCompletionConfig {
   bool enabled = true;
   bool lemons = false;

@@ -22,8 +22,8 @@
 #include "pipeline/line_decision.hpp"
 #include "pipeline/line_support.hpp"
 #include "pipeline/push_action.hpp"
-#include "pipeline/sphere_completion.hpp"
 #include "pipeline/roi.hpp"
+#include "pipeline/sphere_completion.hpp"
 #include "pipeline/view_frustum.hpp"
 #include "pipeline/view_gradient.hpp"
 #include "pipeline/working_resolution.hpp"
@@ -221,9 +221,8 @@ FruitEstimate analyse_fruit(const FruitBlob& blob, const Frame& f, const Pipelin
 
   // Sec. IV-B: the completed fruit M-hat', reinserted by r.
   cv::Mat full_roi = checked_completion(cin, roi, completion, profile, f.K, cfg);
-  if (cfg.sphere_completion.enabled && (blob.type != FruitType::Lemon || cfg.sphere_completion.lemons))
-    widen_to_sphere(full_roi, roi, blob.mask, blob.bbox, f.depth_m, f.K, profile, cfg.sphere_completion,
-                    blob.type_known);
+  if (cfg.sphere_completion.enabled)
+    widen_to_sphere(full_roi, roi, blob, f.depth_m, f.K, profile, cfg.sphere_completion);
   if (cfg.free_space.enabled) remove_seen_behind(full_roi, cin, 0.5 * profile.diameter_m, cfg.free_space);
 
   // Sec. V-A: occlusion ratio and view gradient.

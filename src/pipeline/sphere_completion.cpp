@@ -32,13 +32,14 @@ cv::Mat sphere_silhouette(const SphereFit& fit, const Intrinsics& K, const cv::R
   return out;
 }
 
-void widen_to_sphere(cv::Mat& full_roi, const cv::Rect& roi, const cv::Mat& visible_mask, const cv::Rect& box,
-                     const cv::Mat& depth_m, const Intrinsics& K, const FruitProfile& profile,
-                     const SphereCompletionConfig& cfg, bool type_known) {
-  const SphereFit fit = fit_depth_sphere(visible_mask, depth_m, box, K);
+void widen_to_sphere(cv::Mat& full_roi, const cv::Rect& roi, const FruitBlob& blob, const cv::Mat& depth_m,
+                     const Intrinsics& K, const FruitProfile& profile, const SphereCompletionConfig& cfg) {
+  if (blob.type == FruitType::Lemon && !cfg.lemons) return;
+  const SphereFit fit = fit_depth_sphere(blob.mask, depth_m, blob.bbox, K);
   // An estimator that grew the fruit over a neighbour or a leaf: what lies
   // well beyond the sphere is not this fruit.
-  const double trim_max = type_known ? cfg.trim_max_rms_vs_plane : std::min(cfg.trim_max_rms_vs_plane, cfg.max_rms_vs_plane);
+  const double trim_max =
+      blob.type_known ? cfg.trim_max_rms_vs_plane : std::min(cfg.trim_max_rms_vs_plane, cfg.max_rms_vs_plane);
   if (cfg.trim_radius_share > 0 && sphere_fit_trusted(fit, profile, cfg, trim_max))
     full_roi &= sphere_silhouette(fit, K, roi, cfg.trim_radius_share);
   if (sphere_fit_trusted(fit, profile, cfg, cfg.max_rms_vs_plane)) full_roi |= sphere_silhouette(fit, K, roi);

@@ -11,6 +11,7 @@
 
 #include "core/camera.hpp"
 #include "pipeline/config.hpp"
+#include "pipeline/fruit_segmentation.hpp"
 #include "pipeline/fruit_shape.hpp"
 
 namespace pushview {
@@ -29,15 +30,14 @@ bool sphere_fit_trusted(const SphereFit& fit, const FruitProfile& profile, const
 cv::Mat sphere_silhouette(const SphereFit& fit, const Intrinsics& K, const cv::Rect& roi, double radius_share = 1.0);
 
 // The completed mask full_roi (of `roi`, image pixels) and the sphere fitted
-// to the depth of the visible mask (full image, `box` its bounding box):
-// first cut beyond the silhouette of cfg.trim_radius_share x that sphere
-// (when > 0) if the fit is trusted at cfg.trim_max_rms_vs_plane (only at
-// cfg.max_rms_vs_plane when the fruit's type is a guess, `type_known`
-// false: a green lemon is an ellipsoid that the looser cut shortens), then
-// widened to the sphere's own silhouette if trusted at cfg.max_rms_vs_plane.
-// In place.
-void widen_to_sphere(cv::Mat& full_roi, const cv::Rect& roi, const cv::Mat& visible_mask, const cv::Rect& box,
-                     const cv::Mat& depth_m, const Intrinsics& K, const FruitProfile& profile,
-                     const SphereCompletionConfig& cfg, bool type_known = true);
+// to the depth of the blob's visible mask: first cut beyond the silhouette
+// of cfg.trim_radius_share x that sphere (when > 0) if the fit is trusted at
+// cfg.trim_max_rms_vs_plane (only at cfg.max_rms_vs_plane when the blob's
+// type is a guess, FruitBlob::type_known false: a green lemon is an
+// ellipsoid that the looser cut shortens), then widened to the sphere's own
+// silhouette if trusted at cfg.max_rms_vs_plane. A lemon, no sphere, is left
+// as it is unless cfg.lemons. In place.
+void widen_to_sphere(cv::Mat& full_roi, const cv::Rect& roi, const FruitBlob& blob, const cv::Mat& depth_m,
+                     const Intrinsics& K, const FruitProfile& profile, const SphereCompletionConfig& cfg);
 
 }  // namespace pushview

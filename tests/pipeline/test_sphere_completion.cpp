@@ -61,6 +61,15 @@ cv::Mat image_of(const cv::Mat& roi_mask, const cv::Rect& roi, const cv::Size& s
   return out;
 }
 
+// A visible apple as the segmentation hands it over.
+FruitBlob apple_blob(const cv::Mat& visible) {
+  FruitBlob b;
+  b.type = FruitType::Apple;
+  b.mask = visible;
+  b.bbox = cv::boundingRect(visible);
+  return b;
+}
+
 const FruitProfile& apple_profile() {
   static const FruitSegmentationConfig cfg;
   return cfg.apple;
@@ -97,8 +106,8 @@ TEST_CASE("a visible cap that fits an apple-sized sphere widens an under-complet
     sc.visible(roi & cv::Rect(0, 0, c.K.width, c.K.height)).copyTo(full_roi(
         (roi & cv::Rect(0, 0, c.K.width, c.K.height)) - roi.tl()));
     const double before = iou(image_of(full_roi, roi, sc.truth.size()), sc.truth);
-    widen_to_sphere(full_roi, roi, sc.visible, cv::boundingRect(sc.visible), sc.with_leaf.frame.depth_m, c.K,
-                    apple_profile(), SphereCompletionConfig{});
+    widen_to_sphere(full_roi, roi, apple_blob(sc.visible), sc.with_leaf.frame.depth_m, c.K, apple_profile(),
+                    SphereCompletionConfig{});
     const double after = iou(image_of(full_roi, roi, sc.truth.size()), sc.truth);
     INFO("camera " << c.K.width << "x" << c.K.height << ": IoU " << before << " -> " << after);
     CHECK(before < 0.7);
@@ -118,8 +127,7 @@ TEST_CASE("an over-grown completion is cut to the sphere's neighbourhood", "[com
     cv::Mat full_roi = sphere_silhouette(twice, c.K, roi);
     const double before = iou(image_of(full_roi, roi, sc.truth.size()), sc.truth);
     const SphereCompletionConfig cfg;
-    widen_to_sphere(full_roi, roi, sc.visible, cv::boundingRect(sc.visible), sc.with_leaf.frame.depth_m, c.K,
-                    apple_profile(), cfg);
+    widen_to_sphere(full_roi, roi, apple_blob(sc.visible), sc.with_leaf.frame.depth_m, c.K, apple_profile(), cfg);
     SphereFit limit;
     limit.center_m = twice.center_m;
     limit.radius_m = 1.3 * r;  // the cut's 1.2 of a fit that may run a little large
@@ -143,7 +151,7 @@ TEST_CASE("a flat leaf, a ball larger than any fruit and the rule switched off l
     cv::Mat full_roi = cv::Mat::zeros(roi.size(), CV_8UC1);
     cv::rectangle(full_roi, cv::Rect(20, 20, 10, 10), cv::Scalar(255), cv::FILLED);
     const cv::Mat before = full_roi.clone();
-    widen_to_sphere(full_roi, roi, visible, cv::boundingRect(visible), rd.frame.depth_m, c.K, apple_profile(), cfg);
+    widen_to_sphere(full_roi, roi, apple_blob(visible), rd.frame.depth_m, c.K, apple_profile(), cfg);
     return cv::countNonZero(full_roi != before) == 0;
   };
   const Eigen::Vector3d centre_m(0, 0, c.z);
