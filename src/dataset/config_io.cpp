@@ -87,7 +87,12 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("pale_sat_floor_scale", c.pale_sat_floor_scale);
   f("split", c.split); f("shape", c.shape); f("request_sphere", c.request_sphere);
   f("surface_grow", c.surface_grow); f("appendages", c.appendages);
-  f("depthless_fallback", c.depthless_fallback);
+  f("depthless_fallback", c.depthless_fallback); f("depthless_green", c.depthless_green);
+  f("depthless_green_disc_radii", c.depthless_green_disc_radii);
+  f("depthless_green_rim_radii", c.depthless_green_rim_radii);
+  f("depthless_green_min_rim_share", c.depthless_green_min_rim_share);
+  f("depthless_green_min_solidity", c.depthless_green_min_solidity);
+  f("depthless_green_max_aspect", c.depthless_green_max_aspect);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {
   f("d_roi_px", c.d_roi_px); f("adaptive_scale", c.adaptive_scale);

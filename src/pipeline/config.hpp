@@ -303,9 +303,28 @@ struct FruitSegmentationConfig {
   // camera's 0.5 m, outside its depth field of view, dark or shiny skin):
   // when the search with depth finds no fruit (auto) or none at the named
   // pixel, the search is run again taking such blobs as fruit at the depth
-  // their size gives (the profile's typical diameter). Green windows need
-  // the depth's shape evidence and stay out. false: no_fruit.
+  // their size gives (the profile's typical diameter). false: no_fruit.
   bool depthless_fallback = true;
+  // In that search, a piece of a green window (green and yellow cultivars,
+  // unripe fruit) with too few readings to be judged by its depth's sphere
+  // (under min_depth_coverage) counts too when its outline is a
+  // fruit's: convex (solidity at least depthless_green_min_solidity) and
+  // round (its rotated box at most depthless_green_max_aspect long for its
+  // width); leaves, alone or in clumps, are longer or ragged. The depth's
+  // sphere, which tells green fruit from leaves elsewhere, is not there.
+  // false: green windows stay out of the search without depth.
+  // The piece is first cut to its largest inscribed disc widened by
+  // depthless_green_disc_radii, since a neighbour or a leaf touching it
+  // shares the window.
+  // The piece must end within depthless_green_rim_radii of that disc's
+  // radius on at least depthless_green_min_rim_share of the directions from
+  // its centre: a leaf mass goes on past its inscribed disc.
+  bool depthless_green = true;
+  double depthless_green_disc_radii = 1.15;
+  double depthless_green_rim_radii = 1.3;
+  double depthless_green_min_rim_share = 0.7;
+  double depthless_green_min_solidity = 0.9;
+  double depthless_green_max_aspect = 1.4;
   // Set by the pipeline for that second search only; not a key of the file.
   bool depthless_pass = false;
   double hole_reach_diameters = 0.08;

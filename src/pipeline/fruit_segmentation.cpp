@@ -314,6 +314,74 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band, const 
                                        const cv::Mat& valid, double fx, int scale, FruitType t,
                                        const FruitProfile& prof, bool green, const FruitSegmentationConfig& cfg);
 
+// The share of 64 rays from `centre` on which component `label` of `labels`
+// ends within `radius` (pixels): near 1 for a disc, low for a mass that
+// goes on past it. A ray leaving the image is not known to end.
+double rim_share(const cv::Mat& labels, int label, const cv::Point2d& centre, double radius) {
+  constexpr int kRays = 64;
+  int ended = 0;
+  for (int k = 0; k < kRays; ++k) {
+    const double a = 2 * CV_PI * k / kRays;
+    const cv::Point p(static_cast<int>(std::lround(centre.x + radius * std::cos(a))),
+                      static_cast<int>(std::lround(centre.y + radius * std::sin(a))));
+    const bool inside = p.x >= 0 && p.y >= 0 && p.x < labels.cols && p.y < labels.rows;
+    if (inside && labels.at<int>(p) != label) ++ended;
+  }
+  return double(ended) / kRays;
+}
+
+// The depthless pass on a green window (fruit.depthless_green): each piece
+// with too few readings to be judged by its depth gives the largest disc
+// inscribed in it (a neighbour or a leaf touching it joins through a neck
+// narrower than the fruit), widened by depthless_green_disc_radii, at the
+// depth a fruit of the profile's diameter across the disc would have.
+std::vector<Candidate> depthless_green_candidates(cv::Mat mask, const HueBand& band, const cv::Mat& valid, double fx,
+                                                  int scale, FruitType t, const FruitProfile& prof,
+                                                  const FruitSegmentationConfig& cfg) {
+  std::vector<Candidate> found;
+  if (cfg.open_kernel_px > 1) cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::Mat());
+  const Components comps = connected_components(mask);
+  const double a2 = double(scale) * scale;
+  const cv::Point2d img_centre(0.5 * (mask.cols - 1), 0.5 * (mask.rows - 1));
+  const double sigma = cfg.centrality_sigma_diagonal * 2.0 * cv::norm(img_centre);
+  const cv::Rect img(0, 0, mask.cols, mask.rows);
+  for (int l = 1; l < comps.count(); ++l) {
+    const ComponentStats& st = comps.stats[static_cast<size_t>(l)];
+    if (st.area * a2 < cfg.min_blob_area_px) continue;
+    cv::Mat piece = comps.labels(st.box) == l;
+    if (cv::countNonZero(piece & valid(st.box)) >= cfg.min_depth_coverage * st.area) continue;  // judged by its depth
+    cv::Mat padded, dist;
+    cv::copyMakeBorder(piece, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+    cv::distanceTransform(padded, dist, cv::DIST_L2, 3);
+    double r_in = 0;
+    cv::Point at;
+    cv::minMaxLoc(dist, nullptr, &r_in, nullptr, &at);
+    const cv::Point2d c_small(st.box.x + at.x - 1, st.box.y + at.y - 1);
+    if (rim_share(comps.labels, l, c_small, cfg.depthless_green_rim_radii * r_in) < cfg.depthless_green_min_rim_share)
+      continue;  // the piece goes on past the disc on most sides: a leaf mass, not a fruit's outline
+    const double r_disc = cfg.depthless_green_disc_radii * r_in;
+    const double z = depth_from_size(prof, fx / scale, static_cast<int>(std::lround(2 * r_in)), cfg);
+    Candidate cand{t, band, cv::Mat::zeros(mask.size(), CV_8UC1), cv::Rect(), 0, false, &prof, z, true, false, {}, 0, 0, 0, true};
+    cand.disc = true;
+    cand.disc_centre_px = cv::Point2d((c_small.x + 0.5) * scale, (c_small.y + 0.5) * scale);
+    cand.disc_radius_px = r_disc * scale;
+    cand.z_lo_m = -std::numeric_limits<double>::infinity(), cand.z_hi_m = std::numeric_limits<double>::infinity();
+    const int ri = static_cast<int>(std::ceil(r_disc));
+    const cv::Rect db = cv::Rect(static_cast<int>(c_small.x) - ri, static_cast<int>(c_small.y) - ri, 2 * ri + 1, 2 * ri + 1) & img;
+    // The depth range is open: no reading is asked of the disc's pixels.
+    const cv::Mat no_depth = cv::Mat::zeros(db.size(), CV_32FC1);
+    disc_part(comps.labels(db) == l, no_depth, c_small, r_disc, cand.z_lo_m, cand.z_hi_m, db.tl()).copyTo(cand.small_mask(db));
+    const double area = cv::countNonZero(cand.small_mask);
+    if (area * a2 < min_blob_area(prof, fx, z, cfg)) continue;
+    cand.small_bbox = cv::boundingRect(cand.small_mask);
+    const cv::Point2d cc(cand.small_bbox.x + 0.5 * cand.small_bbox.width, cand.small_bbox.y + 0.5 * cand.small_bbox.height);
+    const double rr = cv::norm(cc - img_centre);
+    cand.score = area * a2 * std::exp(-0.5 * rr * rr / (sigma * sigma));
+    found.push_back(std::move(cand));
+  }
+  return found;
+}
+
 // Blob search on one profile at reduced resolution: band, opening, pieces,
 // merging of the pieces one occluder cut apart. Returns every fruit found.
 std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m, const cv::Mat& valid,
@@ -322,19 +390,23 @@ std::vector<Candidate> candidates_for(const cv::Mat& hsv, const cv::Mat& depth_m
   const double fx = K.fx;
   std::vector<Candidate> found;
   std::optional<HueBand> band;
-  if (green && cfg.shape.sphere_seeds) {
+  // Without depth (the depthless pass) a green window's pieces are judged by
+  // their outline (depthless_green_candidates, shape_accepts).
+  const bool sphere_search = green && cfg.shape.sphere_seeds && !cfg.depthless_pass;
+  if (green && (cfg.shape.sphere_seeds || cfg.depthless_pass)) {
     // The whole window: the histogram's peak there is the leaves', and the
-    // depth, not the hue, tells the fruit.
+    // shape, not the hue, tells the fruit.
     band = HueBand{prof.hue_lo, prof.hue_hi, prof.sat_min, prof.val_min};
   } else {
     band = derive_hue_band(hsv, prof, cfg);
   }
   if (!band) return found;
   cv::Mat mask = band_mask(hsv, *band);
+  if (green && cfg.depthless_pass) return depthless_green_candidates(mask, *band, valid, fx, scale, t, prof, cfg);
   const double a2s = double(scale) * scale;
   const cv::Point2d img_centre(0.5 * (hsv.cols - 1), 0.5 * (hsv.rows - 1));
   const double sigma_s = cfg.centrality_sigma_diagonal * 2.0 * cv::norm(img_centre);
-  if (green && cfg.shape.sphere_seeds) {
+  if (sphere_search) {
     // Leaves share the hue and touch the fruit: the fruit is where the
     // window's pixels form a sphere's front in the depth.
     const double f_s = fx / scale;
@@ -523,7 +595,9 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
   blob.area_px = cv::countNonZero(mbox);
   if (blob.area_px < cfg.min_blob_area_px) return blob;
   measure_blob(blob, box, depth_m, cfg);
-  if (cand.depthless && blob.depth_median_m <= 0)  // no reading: the depth its size gives
+  // No reading, or (a green window's piece) too few to be the fruit's own:
+  // the depth its size gives.
+  if (cand.depthless && (blob.depth_median_m <= 0 || cand.green))
     blob.depth_median_m = depth_from_size(*cand.profile, fx, std::max(blob.bbox.width, blob.bbox.height), cfg);
   return blob;
 }
@@ -567,6 +641,8 @@ bool shape_accepts(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics&
   // The yellow window holds bark and dry leaves too: the depth must not say
   // flat, concave or larger than a fruit.
   const bool yellow = c.profile == &cfg.apple_yellow;
+  if (c.green && c.depthless)  // no depth to show a sphere: the outline alone
+    return round_outline(b.mask(b.bbox), cfg.depthless_green_min_solidity, cfg.depthless_green_max_aspect);
   if (!c.green && !cfg.shape.reject_non_spheres && !yellow) return true;
   const ShapeEvidence ev = fruit_shape_evidence(b.mask, depth_m, b.bbox, K, b.depth_median_m, *c.profile, cfg.shape);
   if (c.green) {

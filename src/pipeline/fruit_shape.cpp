@@ -94,6 +94,31 @@ SphereFit fit_depth_sphere(const cv::Mat& mask, const cv::Mat& depth_m, const cv
   return fit;
 }
 
+double outline_solidity(const cv::Mat& mask_box) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask_box.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  double hull_area = 0;
+  for (const auto& ct : contours) {
+    std::vector<cv::Point> hull;
+    cv::convexHull(ct, hull);
+    hull_area += cv::contourArea(hull);
+  }
+  return hull_area > 0 ? std::min(1.0, cv::countNonZero(mask_box) / hull_area) : 0.0;
+}
+
+bool round_outline(const cv::Mat& mask_box, double min_solidity, double max_aspect) {
+  if (mask_box.empty() || outline_solidity(mask_box) < min_solidity) return false;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask_box.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const auto largest = std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
+    return cv::contourArea(a) < cv::contourArea(b);
+  });
+  if (largest == contours.end() || largest->size() < 5) return false;
+  const cv::Size2f s = cv::minAreaRect(*largest).size;
+  const double lo = std::min(s.width, s.height), hi = std::max(s.width, s.height);
+  return lo > 0 && hi <= max_aspect * lo;
+}
+
 ShapeEvidence fruit_shape_evidence(const cv::Mat& mask, const cv::Mat& depth_m, const cv::Rect& bbox,
                                    const Intrinsics& K, double z_median, const FruitProfile& profile,
                                    const FruitShapeConfig& cfg) {
@@ -104,15 +129,7 @@ ShapeEvidence fruit_shape_evidence(const cv::Mat& mask, const cv::Mat& depth_m, 
   if (area < cfg.min_support_disc * CV_PI * r_px * r_px) return ev;
   // Compact and convex: a fruit's visible part fills its hull (leaf clumps
   // and bark edges do not).
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask(bbox).clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  double hull_area = 0;
-  for (const auto& ct : contours) {
-    std::vector<cv::Point> hull;
-    cv::convexHull(ct, hull);
-    hull_area += cv::contourArea(hull);
-  }
-  ev.solidity = hull_area > 0 ? std::min(1.0, area / hull_area) : 0.0;
+  ev.solidity = outline_solidity(mask(bbox));
   ev.fit = fit_depth_sphere(mask, depth_m, bbox, K);
   if (!ev.fit.valid || ev.fit.points < cfg.min_points) return ev;
   ev.judged = true;

@@ -29,6 +29,15 @@ struct SphereFit {
 // the image (mask and depth are full-image; only `box` is read).
 SphereFit fit_depth_sphere(const cv::Mat& mask, const cv::Mat& depth_m, const cv::Rect& box, const Intrinsics& K);
 
+// Area over convex hull area of the outline of `mask_box` (CV_8UC1, one
+// candidate's box): 1 for a disc, low for a crescent or a clump.
+double outline_solidity(const cv::Mat& mask_box);
+
+// Whether the pixels of `mask_box` outline a fruit without any depth: convex
+// (outline_solidity at least min_solidity) and round (the rotated box of
+// the largest outline at most max_aspect times as long as it is wide).
+bool round_outline(const cv::Mat& mask_box, double min_solidity, double max_aspect);
+
 struct ShapeEvidence {
   bool judged = false;   // the visible part is large enough, with enough depth, to judge
   bool sphere = false;   // its depth is a fruit-sized sphere bulging towards the camera

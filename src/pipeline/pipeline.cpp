@@ -456,12 +456,12 @@ cv::Rect central_window(const cv::Size& image, double share) {
   return {(image.width - size.width) / 2, (image.height - size.height) / 2, size.width, size.height};
 }
 
-// The segmentation config of the search for fruit without depth: ripe
-// colours only, since a green window needs the depth's shape evidence.
+// The segmentation config of the search for fruit without depth: the green
+// windows only with fruit.depthless_green, their pieces judged by outline.
 FruitSegmentationConfig depthless_config(const FruitSegmentationConfig& fruit) {
   FruitSegmentationConfig fc = fruit;
   fc.depthless_pass = true;
-  fc.green_cultivars = false;
+  fc.green_cultivars = fruit.green_cultivars && fruit.depthless_green;
   return fc;
 }
 

@@ -43,11 +43,74 @@ TEST_CASE("a red apple without depth is found at the depth its size gives; off, 
   }
   cfg.fruit.depthless_fallback = false;
   CHECK(run_pipeline(r.frame, cfg, ellipse).status == Status::NoFruit);
-  // A green window needs the depth's shape evidence (leaves share its hue).
+  // A green apple against foliage of its own hue, without depth: nothing
+  // tells the fruit from the leaves, so no fruit is taken there.
   PipelineConfig green;
   const Rendered g = without_depth(cv::Vec3b{40, 150, 90}, K, 0.45);
   const PipelineResult res = run_pipeline(g.frame, green, ellipse);
   CHECK((res.status == Status::NoFruit || cv::countNonZero(res.fruit->mask_visible & (g.ids == 0)) == 0));
+}
+
+namespace {
+
+// Green shapes without any depth reading in front of a dark background
+// (which is in no fruit window).
+Rendered green_without_depth(const std::vector<Ellipsoid>& shapes, const Intrinsics& K) {
+  RayScene s;
+  s.K = K;
+  s.background = cv::Vec3b{25, 30, 30};
+  s.ellipsoids = shapes;
+  Rendered r = render(s);
+  r.frame.depth_m.setTo(0);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a green apple without depth is found by its round outline; a leaf or a leaf clump is not", "[fruit][depth]") {
+  const Intrinsics K = centred_camera(240, 240, 917);
+  const cv::Vec3b green{40, 150, 90};
+  PipelineConfig cfg;
+  cfg.fruit_type = FruitType::Apple;
+  const EllipseCompletion ellipse(cfg.ellipse);
+  const Rendered apple = green_without_depth({{backproject(K, 120, 120, 0.45), {0.037, 0.037, 0.037}, green}}, K);
+  for (const bool named : {false, true}) {
+    PipelineConfig c = cfg;
+    if (named) c.target_px = Eigen::Vector2d(120, 120);
+    const PipelineResult res = run_pipeline(apple.frame, c, ellipse);
+    INFO((named ? "named pixel" : "auto") << ": status " << to_string(res.status));
+    REQUIRE(res.fruit);
+    CHECK(iou(res.fruit->mask_visible, apple.ids == 0) >= 0.85);
+    CHECK(std::abs(res.fruit->size_m.maxCoeff() - 0.074) / 0.074 <= 0.15);
+    CHECK(std::abs(res.fruit->center_m.z() - 0.45) <= 0.07);
+  }
+  // Touching a second green apple (both outside the depth's field of view,
+  // 38 px in radius), it is still one fruit of its own size.
+  const Rendered pair = green_without_depth({{backproject(K, 82, 120, 0.9), {0.037, 0.037, 0.037}, green},
+                                             {backproject(K, 158, 120, 0.9), {0.037, 0.037, 0.037}, green}}, K);
+  PipelineConfig named = cfg;
+  named.target_px = Eigen::Vector2d(82, 120);
+  const PipelineResult p = run_pipeline(pair.frame, named, ellipse);
+  INFO("pair: status " << to_string(p.status));
+  REQUIRE(p.fruit);
+  CHECK(iou(p.fruit->mask_visible, pair.ids == 0) >= 0.75);
+  CHECK(cv::countNonZero(p.fruit->mask_visible & (pair.ids == 1)) <= 0.1 * cv::countNonZero(pair.ids == 1));
+  // Off, the green window stays out of the search without depth.
+  PipelineConfig off = cfg;
+  off.fruit.depthless_green = false;
+  CHECK(run_pipeline(apple.frame, off, ellipse).status == Status::NoFruit);
+  // A leaf (three times as long as wide) and a clump of leaves crossing at
+  // the centre are no fruit.
+  const Rendered leaf = green_without_depth({{backproject(K, 120, 120, 0.45), {0.05, 0.016, 0.003}, green}}, K);
+  const Rendered clump = green_without_depth({{backproject(K, 120, 120, 0.45), {0.06, 0.016, 0.003}, green},
+                                              {backproject(K, 120, 120, 0.45), {0.016, 0.06, 0.003}, green},
+                                              {backproject(K, 150, 150, 0.46), {0.045, 0.014, 0.003}, green}}, K);
+  for (const Rendered* r : {&leaf, &clump})
+    for (const PipelineConfig* c : {&cfg, &named}) {
+      const PipelineResult res = run_pipeline(r->frame, *c, ellipse);
+      INFO((r == &leaf ? "leaf" : "clump") << (c == &cfg ? ", auto" : ", named pixel") << ": status " << to_string(res.status));
+      CHECK(res.status == Status::NoFruit);
+    }
 }
 
 TEST_CASE("without a named pixel, a depthless fruit at the centre is chosen over fruit found far behind it", "[fruit][depth][target]") {
