@@ -302,8 +302,10 @@ struct FruitSegmentationConfig {
   // A ripe-coloured fruit without depth (nearer than a time-of-flight
   // camera's 0.5 m, outside its depth field of view, dark or shiny skin):
   // when the search with depth finds no fruit (auto) or none at the named
-  // pixel, the search is run again taking such blobs as fruit at the depth
-  // their size gives (the profile's typical diameter). false: no_fruit.
+  // pixel, the search is run again taking blobs with readings on less than
+  // min_depth_coverage of them (none, or a few of the background through a
+  // gap) as fruit at the depth their size gives (the profile's typical
+  // diameter). false: no_fruit.
   bool depthless_fallback = true;
   // In that search, a piece of a green window (green and yellow cultivars,
   // unripe fruit) with too few readings to be judged by its depth's sphere

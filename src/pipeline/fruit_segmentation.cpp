@@ -489,8 +489,10 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
     bool depthless = false;
     if (zs.size() >= cfg.min_depth_coverage * area) {
       z_piece = median_of(zs);
-    } else if (cfg.depthless_pass && !green && zs.empty()) {
-      // No reading at all: at the depth its size gives, as a whole fruit.
+    } else if (cfg.depthless_pass && !green) {
+      // No reading, or too few to be the fruit's own (the background through
+      // a gap, a neighbour's edge): at the depth its size gives, as a whole
+      // fruit.
       z_piece = depth_from_size(prof, f_small, std::max(bb.width, bb.height), cfg);
       depthless = true;
     } else {
@@ -595,9 +597,9 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
   blob.area_px = cv::countNonZero(mbox);
   if (blob.area_px < cfg.min_blob_area_px) return blob;
   measure_blob(blob, box, depth_m, cfg);
-  // No reading, or (a green window's piece) too few to be the fruit's own:
-  // the depth its size gives.
-  if (cand.depthless && (blob.depth_median_m <= 0 || cand.green))
+  // Too few readings to be the fruit's own (depthless_pass): the depth its
+  // size gives.
+  if (cand.depthless)
     blob.depth_median_m = depth_from_size(*cand.profile, fx, std::max(blob.bbox.width, blob.bbox.height), cfg);
   return blob;
 }

@@ -505,9 +505,9 @@ void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, c
 }
 
 // Without a named pixel, when no candidate holds the image centre pixel:
-// a ripe-coloured blob without any depth reading that holds it, found in
-// the central window (target.centre_window_share) at the depth its size
-// gives. A fruit nearer than the sensor's minimum range has no depth, and
+// a blob without depth readings (on less than fruit.min_depth_coverage of
+// it) that holds it, found in the central window
+// (target.centre_window_share) at the depth its size gives. A fruit nearer than the sensor's minimum range has no depth, and
 // the fruits found elsewhere in the frame, far behind, are not the one the
 // camera is aimed at (fruit.depthless_fallback).
 void add_depthless_centre_fruit(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
@@ -518,7 +518,8 @@ void add_depthless_centre_fruit(std::vector<FruitBlob>& candidates, const cv::Ma
   const FruitSegmentationConfig fc = depthless_config(cfg.fruit);
   auto depthless_at_centre = [&](const cv::Rect& w) -> std::optional<FruitBlob> {
     for (FruitBlob& b : segment_fruit_in_window(hsv, f.depth_m, f.K, fc, type, w, cfg.fruit.max_candidates))
-      if (b.mask.at<uchar>(p) && cv::countNonZero(b.mask(b.bbox) & (f.depth_m(b.bbox) > cfg.fruit.min_depth_m)) == 0)
+      if (b.mask.at<uchar>(p) &&
+          cv::countNonZero(b.mask(b.bbox) & (f.depth_m(b.bbox) > cfg.fruit.min_depth_m)) < cfg.fruit.min_depth_coverage * b.area_px)
         return std::move(b);
     return std::nullopt;
   };

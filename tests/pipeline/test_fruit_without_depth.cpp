@@ -41,6 +41,22 @@ TEST_CASE("a red apple without depth is found at the depth its size gives; off, 
     CHECK(std::abs(res.fruit->size_m.maxCoeff() - 0.074) / 0.074 <= 0.10);
     CHECK(std::abs(res.fruit->center_m.z() - 0.45) <= 0.05);
   }
+  // A few readings on it (the background through gaps, 8 % of its pixels)
+  // are not the fruit's depth: it is still at the depth its size gives.
+  Rendered speckled = r;
+  cv::RNG rng(7);
+  for (int v = 0; v < speckled.frame.depth_m.rows; ++v)
+    for (int u = 0; u < speckled.frame.depth_m.cols; ++u)
+      if (rng.uniform(0.0, 1.0) < 0.08) speckled.frame.depth_m.at<float>(v, u) = 2.4f;
+  for (const bool named : {false, true}) {
+    PipelineConfig c = cfg;
+    if (named) c.target_px = Eigen::Vector2d(120, 118);
+    const PipelineResult res = run_pipeline(speckled.frame, c, ellipse);
+    INFO((named ? "speckled, named pixel" : "speckled, auto") << ": status " << to_string(res.status));
+    REQUIRE(res.fruit);
+    CHECK(iou(res.fruit->mask_visible, r.ids == 0) >= 0.9);
+    CHECK(std::abs(res.fruit->center_m.z() - 0.45) <= 0.05);
+  }
   cfg.fruit.depthless_fallback = false;
   CHECK(run_pipeline(r.frame, cfg, ellipse).status == Status::NoFruit);
   // A green apple against foliage of its own hue, without depth: nothing
