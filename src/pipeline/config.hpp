@@ -308,19 +308,16 @@ struct FruitSegmentationConfig {
   // diameter). false: no_fruit.
   bool depthless_fallback = true;
   // In that search, a piece of a green window (green and yellow cultivars,
-  // unripe fruit) with too few readings to be judged by its depth's sphere
-  // (under min_depth_coverage) counts too when its outline is a
-  // fruit's: convex (solidity at least depthless_green_min_solidity) and
-  // round (its rotated box at most depthless_green_max_aspect long for its
-  // width); leaves, alone or in clumps, are longer or ragged. The depth's
-  // sphere, which tells green fruit from leaves elsewhere, is not there.
-  // false: green windows stay out of the search without depth.
-  // The piece is first cut to its largest inscribed disc widened by
-  // depthless_green_disc_radii, since a neighbour or a leaf touching it
-  // shares the window.
-  // The piece must end within depthless_green_rim_radii of that disc's
+  // unripe fruit) with too few readings for its depth's sphere to tell it
+  // from leaves counts too when its outline is a fruit's (docs/method.md,
+  // "Green fruit without depth"): cut to its largest inscribed disc times
+  // depthless_green_disc_radii (a touching neighbour or leaf shares the
+  // window), it must end within depthless_green_rim_radii of that disc's
   // radius on at least depthless_green_min_rim_share of the directions from
-  // its centre: a leaf mass goes on past its inscribed disc.
+  // its centre (a leaf or a leaf mass goes on past it), and the cut piece
+  // must be convex (solidity at least depthless_green_min_solidity) and
+  // round (rotated box at most depthless_green_max_aspect long for its
+  // width). false: green windows stay out of the search without depth.
   bool depthless_green = true;
   double depthless_green_disc_radii = 1.15;
   double depthless_green_rim_radii = 1.3;
