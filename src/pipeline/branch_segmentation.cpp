@@ -5,6 +5,7 @@
 
 #include "pipeline/branch_depth.hpp"
 #include "pipeline/colour_constancy.hpp"
+#include "pipeline/components.hpp"
 
 namespace pushview {
 
@@ -48,11 +49,7 @@ cv::Mat fruit_pixels_for_branches(const FruitBlob& target, const std::vector<Fru
   cv::Mat out = target.mask.clone();
   for (const auto& c : candidates) {
     if (min_inscribed_diameters > 0 && c.depth_median_m > 0) {
-      cv::Mat padded, dist;
-      cv::copyMakeBorder(c.mask(c.bbox), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-      cv::distanceTransform(padded, dist, cv::DIST_L2, 3);
-      double max_radius_px = 0;
-      cv::minMaxLoc(dist, nullptr, &max_radius_px);
+      const double max_radius_px = largest_inscribed_disc(c.mask(c.bbox)).radius_px;
       const double expected_px = profile_for(fruit, c.type).diameter_m * K.fx / c.depth_median_m;
       if (2 * max_radius_px < min_inscribed_diameters * expected_px) continue;  // thin: bark
     }

@@ -57,4 +57,18 @@ cv::Mat components_touching(const cv::Mat& mask, const cv::Mat& seed) {
   return out;
 }
 
+cv::Mat distance_inside(const cv::Mat& mask_box) {
+  cv::Mat padded, dist;
+  cv::copyMakeBorder(mask_box, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::distanceTransform(padded, dist, cv::DIST_L2, 3);
+  return dist(cv::Rect(1, 1, mask_box.cols, mask_box.rows)).clone();
+}
+
+InscribedDisc largest_inscribed_disc(const cv::Mat& mask_box) {
+  InscribedDisc d;
+  if (mask_box.empty()) return d;
+  cv::minMaxLoc(distance_inside(mask_box), nullptr, &d.radius_px, nullptr, &d.centre);
+  return d;
+}
+
 }  // namespace pushview

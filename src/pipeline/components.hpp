@@ -33,4 +33,18 @@ Components connected_components(const cv::Mat& mask);
 // pixel of seed (of mask's size): the pieces a seed reaches.
 cv::Mat components_touching(const cv::Mat& mask, const cv::Mat& seed);
 
+// Each pixel's distance (pixels, cv::DIST_L2 with the 3x3 mask) to the
+// nearest zero of `mask_box` (CV_8UC1, a piece's box), the box's edge
+// counting as zero: CV_32FC1 of its size.
+cv::Mat distance_inside(const cv::Mat& mask_box);
+
+// The largest disc inscribed in the pixels of `mask_box`, as
+// distance_inside gives it: its centre (in mask_box's pixels; the first
+// maximum in row order) and radius. Radius 0 for an empty mask.
+struct InscribedDisc {
+  cv::Point centre;
+  double radius_px = 0;
+};
+InscribedDisc largest_inscribed_disc(const cv::Mat& mask_box);
+
 }  // namespace pushview

@@ -350,13 +350,9 @@ std::vector<Candidate> depthless_green_candidates(cv::Mat mask, const HueBand& b
     if (st.area * a2 < cfg.min_blob_area_px) continue;
     cv::Mat piece = comps.labels(st.box) == l;
     if (cv::countNonZero(piece & valid(st.box)) >= cfg.min_depth_coverage * st.area) continue;  // judged by its depth
-    cv::Mat padded, dist;
-    cv::copyMakeBorder(piece, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-    cv::distanceTransform(padded, dist, cv::DIST_L2, 3);
-    double r_in = 0;
-    cv::Point at;
-    cv::minMaxLoc(dist, nullptr, &r_in, nullptr, &at);
-    const cv::Point2d c_small(st.box.x + at.x - 1, st.box.y + at.y - 1);
+    const InscribedDisc in = largest_inscribed_disc(piece);
+    const double r_in = in.radius_px;
+    const cv::Point2d c_small(st.box.x + in.centre.x, st.box.y + in.centre.y);
     if (rim_share(comps.labels, l, c_small, cfg.depthless_green_rim_radii * r_in) < cfg.depthless_green_min_rim_share)
       continue;  // the piece goes on past the disc on most sides: a leaf mass, not a fruit's outline
     const double r_disc = cfg.depthless_green_disc_radii * r_in;

@@ -26,17 +26,15 @@ struct Sphere {
 // sensor mixes the fruit's depth with what is behind it.
 std::vector<Eigen::Vector3d> mask_points(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics& K,
                                          int max_points, double edge_px) {
-  cv::Mat padded, dist;
-  cv::copyMakeBorder(b.mask(b.bbox), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
-  cv::distanceTransform(padded, dist, cv::DIST_L2, 3);
+  const cv::Mat dist = distance_inside(b.mask(b.bbox));
   const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(b.area_px / std::max(1, max_points)))));
   std::vector<Eigen::Vector3d> pts;
   for (int v = b.bbox.y; v < b.bbox.y + b.bbox.height; v += stride) {
     const uchar* m = b.mask.ptr<uchar>(v);
     const float* z = depth_m.ptr<float>(v);
-    const float* d = dist.ptr<float>(v - b.bbox.y + 1) + 1 - b.bbox.x;
+    const float* d = dist.ptr<float>(v - b.bbox.y);
     for (int u = b.bbox.x; u < b.bbox.x + b.bbox.width; u += stride)
-      if (m[u] && z[u] > 0 && d[u] >= edge_px) pts.push_back(backproject(K, u, v, z[u]));
+      if (m[u] && z[u] > 0 && d[u - b.bbox.x] >= edge_px) pts.push_back(backproject(K, u, v, z[u]));
   }
   return pts;
 }

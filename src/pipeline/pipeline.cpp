@@ -507,9 +507,10 @@ void add_centre_sphere(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, c
 // Without a named pixel, when no candidate holds the image centre pixel:
 // a blob without depth readings (on less than fruit.min_depth_coverage of
 // it) that holds it, found in the central window
-// (target.centre_window_share) at the depth its size gives. A fruit nearer than the sensor's minimum range has no depth, and
-// the fruits found elsewhere in the frame, far behind, are not the one the
-// camera is aimed at (fruit.depthless_fallback).
+// (target.centre_window_share) at the depth its size gives. A fruit nearer
+// than the sensor's minimum range has no depth, and the fruits found
+// elsewhere in the frame, far behind, are not the one the camera is aimed
+// at (fruit.depthless_fallback).
 void add_depthless_centre_fruit(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,
                                 const PipelineConfig& cfg, std::optional<FruitType> type) {
   const double share = cfg.target.centre_window_share;
