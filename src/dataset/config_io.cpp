@@ -87,7 +87,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("pale_sat_floor_scale", c.pale_sat_floor_scale);
   f("split", c.split); f("shape", c.shape); f("request_sphere", c.request_sphere);
   f("surface_grow", c.surface_grow); f("appendages", c.appendages);
-  f("depthless_fallback", c.depthless_fallback); f("depthless_green", c.depthless_green);
+  f("depthless_fallback", c.depthless_fallback); f("depthless_angular_size", c.depthless_angular_size); f("depthless_green", c.depthless_green);
   f("depthless_green_disc_radii", c.depthless_green_disc_radii);
   f("depthless_green_rim_radii", c.depthless_green_rim_radii);
   f("depthless_green_min_rim_share", c.depthless_green_min_rim_share);

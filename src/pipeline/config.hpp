@@ -307,6 +307,12 @@ struct FruitSegmentationConfig {
   // gap) as fruit at the depth their size gives (the profile's typical
   // diameter). false: no_fruit.
   bool depthless_fallback = true;
+  // That depth is where the typical diameter spans the blob's box as the
+  // camera sees it, by the angle between the rays through its edges (a
+  // fruit off the optical axis, as at the edge of a wide camera or in a
+  // crop of one, images stretched); false: its pixel side over fx, as on
+  // the axis (docs/method.md, "Fruit without depth").
+  bool depthless_angular_size = true;
   // In that search, a piece of a green window (green and yellow cultivars,
   // unripe fruit) with too few readings for its depth's sphere to tell it
   // from leaves counts too when its outline is a fruit's (docs/method.md,

@@ -10,6 +10,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/angular_size.hpp"
 #include "pipeline/components.hpp"
 #include "pipeline/fruit_shape.hpp"
 #include "pipeline/fruit_split.hpp"
@@ -303,6 +304,17 @@ double depth_from_size(const FruitProfile& p, double f, int side_px, const Fruit
   return std::clamp(p.diameter_m * f / side_px, cfg.min_depth_m, cfg.max_depth_m);
 }
 
+// A refined fruit without depth: the depth at which the profile's typical
+// diameter spans its box as the camera sees it (off the optical axis a
+// sphere's image is stretched, so its pixel side alone places it too far),
+// or with fruit.depthless_angular_size = false across the box's larger side
+// as on the axis.
+double depthless_blob_depth(const FruitProfile& p, const Intrinsics& K, const cv::Rect& box,
+                            const FruitSegmentationConfig& cfg) {
+  if (!cfg.depthless_angular_size) return depth_from_size(p, K.fx, std::max(box.width, box.height), cfg);
+  return std::clamp(depth_for_angular_size(p.diameter_m, box, K), cfg.min_depth_m, cfg.max_depth_m);
+}
+
 // The smallest blob that can be a fruit at depth z: the floor or a share of
 // the expected disc, whichever is larger.
 double min_blob_area(const FruitProfile& p, double fx, double z, const FruitSegmentationConfig& cfg) {
@@ -545,7 +557,7 @@ std::vector<Candidate> blob_candidates(cv::Mat mask, const HueBand& band_in, con
 
 // Full resolution inside the candidate's box (plus a margin): the band's
 // pixels connected to the candidate.
-FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx, int kScale, const Candidate& cand,
+FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, const Intrinsics& K, int kScale, const Candidate& cand,
                            const FruitSegmentationConfig& cfg, cv::Rect* box_out) {
   const cv::Rect img(0, 0, hsv.cols, hsv.rows);
   const cv::Rect sb = cand.small_bbox;
@@ -560,7 +572,7 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
   // regions without depth, such as the sky, are no fruit).
   cv::Mat in_range = (depth_m(box) > cfg.min_depth_m) & (depth_m(box) < cfg.max_depth_m);
   if (cfg.keep_depth_holes && cand.depth_m > 0) {
-    const double d_px = cand.profile->diameter_m * fx / cand.depth_m;
+    const double d_px = cand.profile->diameter_m * K.fx / cand.depth_m;
     const int k = 2 * std::max(1, static_cast<int>(std::lround(cfg.hole_reach_diameters * d_px))) + 1;
     cv::Mat near_fruit;
     cv::dilate(local & in_range, near_fruit, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
@@ -595,8 +607,7 @@ FruitBlob refine_candidate(const cv::Mat& hsv, const cv::Mat& depth_m, double fx
   measure_blob(blob, box, depth_m, cfg);
   // Too few readings to be the fruit's own (depthless_pass): the depth its
   // size gives.
-  if (cand.depthless)
-    blob.depth_median_m = depth_from_size(*cand.profile, fx, std::max(blob.bbox.width, blob.bbox.height), cfg);
+  if (cand.depthless) blob.depth_median_m = depthless_blob_depth(*cand.profile, K, blob.bbox, cfg);
   return blob;
 }
 
@@ -712,7 +723,7 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
     for (const auto& r : taken) dup |= (r & c.small_bbox).area() > 0.5 * std::min(r.area(), c.small_bbox.area());
     if (dup) continue;
     cv::Rect box;
-    FruitBlob b = refine_candidate(hsv, depth_m, K.fx, kScale, c, cfg, &box);
+    FruitBlob b = refine_candidate(hsv, depth_m, K, kScale, c, cfg, &box);
     if (b.area_px < cfg.min_blob_area_px) continue;
     // A cluster's parts are measured one by one.
     if (!c.cluster && b.area_px < min_blob_area(*c.profile, K.fx, b.depth_median_m, cfg)) continue;

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/angular_size.hpp"
 #include "pipeline/branch_depth.hpp"
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/ellipse_completion.hpp"
@@ -119,22 +120,6 @@ void detect_lines(PipelineResult& r, const cv::Mat& hsv, const Frame& f, const c
   const size_t first = r.lines_2d.size();
   detect_lines_at(r, hsv_w, fw, mask_at_size(fruit_mask, fw.bgr.size()), max_depth, cfg, clock);
   for (size_t i = first; i < r.lines_2d.size(); ++i) r.lines_2d[i] = segment_between(r.lines_2d[i], fw.K, f.K);
-}
-
-// The completed mask's extent as the camera sees it (docs/method.md, stage
-// 6): 2 tan of half the angle between the rays through the outer edges of
-// its box, across the box's middle row and down its middle column. On the
-// optical axis this is the box's size over fx and fy; off the axis a
-// sphere's image is stretched (by 1/cos of the ray's angle, 1.4 at the
-// corner of a 90-degree camera), and the angle is not.
-Eigen::Vector2d angular_extent(const cv::Rect& box, const Intrinsics& K) {
-  auto extent = [&](double u0, double v0, double u1, double v1) {
-    const Eigen::Vector3d a = pixel_ray(K, u0, v0), b = pixel_ray(K, u1, v1);
-    return 2 * std::tan(0.5 * std::atan2(a.cross(b).norm(), a.dot(b)));
-  };
-  const double u_mid = box.x + 0.5 * (box.width - 1), v_mid = box.y + 0.5 * (box.height - 1);
-  return {extent(box.x - 0.5, v_mid, box.x + box.width - 0.5, v_mid),
-          extent(u_mid, box.y - 0.5, u_mid, box.y + box.height - 0.5)};
 }
 
 // Fruit centre depth (docs/method.md): the depth at the completed centroid

@@ -67,6 +67,39 @@ TEST_CASE("a red apple without depth is found at the depth its size gives; off, 
   CHECK((res.status == Status::NoFruit || cv::countNonZero(res.fruit->mask_visible & (g.ids == 0)) == 0));
 }
 
+TEST_CASE("a fruit without depth far off the optical axis is sized by the angle it spans", "[fruit][depth]") {
+  // A 240x240 crop at the left edge of a 1920x1080 camera (fx 917): its
+  // centre lies 40 degrees off the axis, where a time-of-flight camera's
+  // narrower depth field of view gives no reading.
+  Intrinsics K = centred_camera(240, 240, 917);
+  K.cx = 120 + 0.839 * 917, K.cy = 119.5;
+  const Eigen::Vector3d ray = pixel_ray(K, 119.5, 119.5);
+  REQUIRE(std::acos(1 / ray.norm()) > 0.69);  // about 40 degrees
+  const double distance = 1.2;
+  const Eigen::Vector3d p_cam = ray.normalized() * distance;
+  RayScene s;
+  s.K = K;
+  s.background_z = 3.0;
+  s.ellipsoids.push_back({p_cam, {0.037, 0.037, 0.037}, cv::Vec3b{40, 30, 185}});
+  Rendered r = render(s);
+  r.frame.depth_m.setTo(0);
+  PipelineConfig cfg;
+  cfg.fruit_type = FruitType::Apple;
+  cfg.target_px = Eigen::Vector2d(120, 120);
+  const EllipseCompletion ellipse(cfg.ellipse);
+  const PipelineResult res = run_pipeline(r.frame, cfg, ellipse);
+  INFO("status " << to_string(res.status));
+  REQUIRE(res.fruit);
+  CHECK(std::abs(res.fruit->size_m.maxCoeff() - 0.074) / 0.074 <= 0.10);
+  CHECK(std::abs(res.fruit->center_m.norm() - distance) / distance <= 0.07);
+  // Its pixel side over fx, as on the axis, places it too far and sizes it
+  // cos(40) = 0.77 of its diameter.
+  cfg.fruit.depthless_angular_size = false;
+  const PipelineResult on_axis = run_pipeline(r.frame, cfg, ellipse);
+  REQUIRE(on_axis.fruit);
+  CHECK(on_axis.fruit->size_m.maxCoeff() < 0.85 * 0.074);
+}
+
 namespace {
 
 // Green shapes without any depth reading in front of a dark background
