@@ -402,7 +402,7 @@ struct EllipseCompletionConfig {
 // See docs/method.md, "Completion size guard".
 struct CompletionGuardConfig {
   bool enabled = true;
-  double size_tolerance = 0.1;
+  double size_tolerance = 0.0;  // 0.1 measured worse (docs/method.md, "Completion size guard")
 };
 
 // After the completion of Sec. IV-B: the completed mask widened to the

@@ -160,6 +160,17 @@ TEST_CASE("the size guard replaces a completion outside the profile's plausible 
   const double d = in_range.fruit->size_m.maxCoeff();
   CHECK(d > 1.2 * true_d);
   CHECK(d < cfg.fruit.orange.max_diameter_m);
+
+  // Just beyond the range (about 112 mm): replaced, unless a tolerance of
+  // a share of the bound (the former 0.1) lets it pass.
+  const DiscCompletion just_beyond(1.45);
+  const PipelineResult beyond = run_pipeline(r.frame, cfg, just_beyond);
+  REQUIRE(beyond.fruit.has_value());
+  CHECK(std::abs(beyond.fruit->size_m.maxCoeff() - true_d) / true_d < 0.1);
+  cfg.completion_guard.size_tolerance = 0.1;
+  const PipelineResult tolerated = run_pipeline(r.frame, cfg, just_beyond);
+  REQUIRE(tolerated.fruit.has_value());
+  CHECK(tolerated.fruit->size_m.maxCoeff() > cfg.fruit.orange.max_diameter_m);
 }
 
 TEST_CASE("free space: a completion leaves the pixels where the camera sees past the fruit, not occluders or holes",
