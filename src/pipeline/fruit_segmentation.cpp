@@ -306,9 +306,9 @@ double depth_from_size(const FruitProfile& p, double f, int side_px, const Fruit
 
 // A refined fruit without depth: the depth at which the profile's typical
 // diameter spans its box as the camera sees it (off the optical axis a
-// sphere's image is stretched, so its pixel side alone places it too far),
-// or with fruit.depthless_angular_size = false across the box's larger side
-// as on the axis.
+// sphere's image is stretched radially by 1/cos, so its larger pixel side
+// alone places it too near), or with fruit.depthless_angular_size = false
+// across the box's larger side as on the axis.
 double depthless_blob_depth(const FruitProfile& p, const Intrinsics& K, const cv::Rect& box,
                             const FruitSegmentationConfig& cfg) {
   if (!cfg.depthless_angular_size) return depth_from_size(p, K.fx, std::max(box.width, box.height), cfg);

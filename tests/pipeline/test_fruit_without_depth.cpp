@@ -92,7 +92,7 @@ TEST_CASE("a fruit without depth far off the optical axis is sized by the angle 
   REQUIRE(res.fruit);
   CHECK(std::abs(res.fruit->size_m.maxCoeff() - 0.074) / 0.074 <= 0.10);
   CHECK(std::abs(res.fruit->center_m.norm() - distance) / distance <= 0.07);
-  // Its pixel side over fx, as on the axis, places it too far and sizes it
+  // Its pixel side over fx, as on the axis, places it too near and sizes it
   // cos(40) = 0.77 of its diameter.
   cfg.fruit.depthless_angular_size = false;
   const PipelineResult on_axis = run_pipeline(r.frame, cfg, ellipse);
