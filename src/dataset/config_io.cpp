@@ -93,6 +93,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("depthless_green_min_rim_share", c.depthless_green_min_rim_share);
   f("depthless_green_min_solidity", c.depthless_green_min_solidity);
   f("depthless_green_max_aspect", c.depthless_green_max_aspect);
+  f("depthless_green_core_coverage", c.depthless_green_core_coverage); f("green_covered_by_pixels", c.green_covered_by_pixels);
 }
 template <class F> void visit(RoiConfig& c, F&& f) {
   f("d_roi_px", c.d_roi_px); f("adaptive_scale", c.adaptive_scale);

@@ -330,6 +330,15 @@ struct FruitSegmentationConfig {
   double depthless_green_min_rim_share = 0.7;
   double depthless_green_min_solidity = 0.9;
   double depthless_green_max_aspect = 1.4;
+  // The readings that leave a green piece to the search with depth are
+  // counted over its largest inscribed disc (the fruit, if any), not the
+  // whole piece: a green apple too near for the sensor touches leaves or a
+  // background of its hue that have readings. false: over the whole piece.
+  bool depthless_green_core_coverage = true;
+  // A green-window candidate is the ripe-coloured one it shares over half
+  // of the smaller one's pixels with; false: whose box overlaps its box by
+  // half of the smaller box (a ripe blob in a corner of its box took it).
+  bool green_covered_by_pixels = true;
   // Set by the pipeline for that second search only; not a key of the file.
   bool depthless_pass = false;
   double hole_reach_diameters = 0.08;

@@ -342,6 +342,41 @@ double rim_share(const cv::Mat& labels, int label, const cv::Point2d& centre, do
   return double(ended) / kRays;
 }
 
+// Two candidates are one fruit when the overlap of their boxes exceeds half
+// of the smaller box (the same fruit seen through two profiles).
+bool boxes_overlap_by_half(const Candidate& a, const Candidate& b) {
+  return (a.small_bbox & b.small_bbox).area() > 0.5 * std::min(a.small_bbox.area(), b.small_bbox.area());
+}
+
+// A green candidate is the ripe one with which it shares over half of the
+// smaller one's pixels at the search resolution (by_pixels), or with
+// by_pixels false whose box overlaps its box by half of the smaller box: a
+// ripe blob in a corner of a green disc's box took the disc's fruit
+// (fruit.green_covered_by_pixels). Asking the ripe one to cover half of
+// the green one alone measured worse ("Variants measured and left out").
+bool ripe_covers_green(const Candidate& ripe, const Candidate& green, bool by_pixels) {
+  if (!by_pixels || ripe.small_mask.empty() || green.small_mask.empty()) return boxes_overlap_by_half(ripe, green);
+  const cv::Rect both = ripe.small_bbox & green.small_bbox;
+  if (both.area() == 0) return false;
+  const int n_ripe = cv::countNonZero(ripe.small_mask(ripe.small_bbox));
+  const int n_green = cv::countNonZero(green.small_mask(green.small_bbox));
+  return cv::countNonZero(ripe.small_mask(both) & green.small_mask(both)) > 0.5 * std::min(n_ripe, n_green);
+}
+
+// The share of a piece's pixels with a reading (valid), over the whole
+// piece, or with core over its largest inscribed disc only: a fruit too
+// near for the sensor touching leaves or a background that have readings.
+double read_share(const cv::Mat& piece, const cv::Mat& valid, const InscribedDisc& in, bool core) {
+  cv::Mat part = piece;
+  if (core) {
+    part = cv::Mat::zeros(piece.size(), CV_8UC1);
+    cv::circle(part, in.centre, static_cast<int>(std::floor(in.radius_px)), 255, cv::FILLED);
+    part &= piece;
+  }
+  const int n = cv::countNonZero(part);
+  return n > 0 ? double(cv::countNonZero(part & valid)) / n : 1.0;
+}
+
 // The depthless pass on a green window (fruit.depthless_green): each piece
 // with too few readings to be judged by its depth gives the largest disc
 // inscribed in it (a neighbour or a leaf touching it joins through a neck
@@ -361,9 +396,10 @@ std::vector<Candidate> depthless_green_candidates(cv::Mat mask, const HueBand& b
     const ComponentStats& st = comps.stats[static_cast<size_t>(l)];
     if (st.area * a2 < cfg.min_blob_area_px) continue;
     cv::Mat piece = comps.labels(st.box) == l;
-    if (cv::countNonZero(piece & valid(st.box)) >= cfg.min_depth_coverage * st.area) continue;  // judged by its depth
     const InscribedDisc in = largest_inscribed_disc(piece);
     const double r_in = in.radius_px;
+    if (read_share(piece, valid(st.box), in, cfg.depthless_green_core_coverage) >= cfg.min_depth_coverage)
+      continue;  // judged by its depth
     const cv::Point2d c_small(st.box.x + in.centre.x, st.box.y + in.centre.y);
     if (rim_share(comps.labels, l, c_small, cfg.depthless_green_rim_radii * r_in) < cfg.depthless_green_min_rim_share)
       continue;  // the piece goes on past the disc on most sides: a leaf mass, not a fruit's outline
@@ -708,19 +744,18 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
     const size_t ripe = all.size();
     for (auto& x : candidates_for(hsv_s, depth_s, valid_s, K, kScale, gt, green_profile_for(cfg, gt), true, cfg)) {
       bool covered = false;
-      for (size_t i = 0; i < ripe; ++i)
-        covered |= (all[i].small_bbox & x.small_bbox).area() > 0.5 * std::min(all[i].small_bbox.area(), x.small_bbox.area());
+      for (size_t i = 0; i < ripe; ++i) covered |= ripe_covers_green(all[i], x, cfg.green_covered_by_pixels);
       if (!covered) all.push_back(std::move(x));
     }
   }
   std::sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
   std::vector<FruitBlob> out;
-  std::vector<cv::Rect> taken;
+  std::vector<const Candidate*> taken;
   for (const auto& c : all) {
     if (static_cast<int>(out.size()) >= max_candidates) break;
     // The same fruit seen through two overlapping profiles counts once.
     bool dup = false;
-    for (const auto& r : taken) dup |= (r & c.small_bbox).area() > 0.5 * std::min(r.area(), c.small_bbox.area());
+    for (const Candidate* r : taken) dup |= boxes_overlap_by_half(*r, c);
     if (dup) continue;
     cv::Rect box;
     FruitBlob b = refine_candidate(hsv, depth_m, K, kScale, c, cfg, &box);
@@ -729,7 +764,7 @@ std::vector<FruitBlob> segment_fruit_candidates(const cv::Mat& hsv, const cv::Ma
     if (!c.cluster && b.area_px < min_blob_area(*c.profile, K.fx, b.depth_median_m, cfg)) continue;
     b.score = c.score;
     b.type_known = type.has_value() || !c.green;
-    taken.push_back(c.small_bbox);
+    taken.push_back(&c);
     std::vector<FruitBlob> found;
     if (c.cluster) found = split_cluster(b, box, depth_m, K, *c.profile, cfg);
     else found.push_back(std::move(b));

@@ -157,3 +157,33 @@ TEST_CASE("a requested pixel missed frame-wide is found in a window around it; t
   pc.target_px = Eigen::Vector2d(100, 80);  // nothing there
   CHECK(run_pipeline(rd.frame, pc, ellipse).status == Status::NoFruit);
 }
+
+TEST_CASE("a small red blob in a corner of a green apple's box does not take the apple's place", "[fruit][green]") {
+  // A red blob (a fifth of an apple's disc: too small to be a fruit at its
+  // depth) in front of a green apple's upper-left edge. Their boxes at the
+  // search resolution overlap by more than half of the small one's, their
+  // pixels not at all. Judged by the boxes, the green apple was that red
+  // blob and was dropped (fruit.green_covered_by_pixels = false), though the
+  // blob itself was then too small to be kept.
+  const Intrinsics K = centred_camera(640, 480, 615);
+  RayScene s;
+  s.K = K;
+  s.background = cv::Vec3b{25, 30, 30};
+  s.background_z = 1.5;
+  const Eigen::Vector3d c = backproject(K, 320, 240, 0.6);
+  s.ellipsoids.push_back({c, {0.037, 0.037, 0.037}, kLeafHueGreen});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(-0.022, -0.022, -0.03), {0.017, 0.017, 0.017}, kRedApple});
+  const Rendered r = render(s);
+  cv::Mat hsv;
+  cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
+  auto best_iou = [&](const FruitSegmentationConfig& fc) {
+    double best = 0;
+    for (const FruitBlob& b : segment_fruit_candidates(hsv, r.frame.depth_m, K, fc, FruitType::Apple, 8))
+      best = std::max(best, iou(b.mask, r.ids == 0));
+    return best;
+  };
+  FruitSegmentationConfig fc;
+  CHECK(best_iou(fc) >= 0.9);
+  fc.green_covered_by_pixels = false;
+  CHECK(best_iou(fc) < 0.3);
+}

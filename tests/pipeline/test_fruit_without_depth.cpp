@@ -194,3 +194,38 @@ TEST_CASE("without a named pixel, a depthless fruit at the centre is chosen over
   REQUIRE(d.fruit);
   CHECK(std::abs(d.fruit->center_m.z() - 0.42) <= 0.05);
 }
+
+TEST_CASE("a green apple without depth touching a leaf with readings is judged by its own core", "[fruit][depth]") {
+  // The apple, nearer than the sensor's range, has no reading; the leaf of
+  // its hue touching it on one side has readings on a quarter of the green
+  // piece they make together. Judged over the whole piece, that piece had
+  // readings enough to be left to the search with depth, which found no
+  // sphere there.
+  // Away from the image centre, which the search at the centre
+  // (target.centre_depthless) reads on its own.
+  const Intrinsics K = centred_camera(480, 480, 917);
+  const cv::Vec3b green{40, 150, 90};
+  RayScene s;
+  s.K = K;
+  s.background = cv::Vec3b{25, 30, 30};
+  s.ellipsoids.push_back({backproject(K, 150, 240, 0.45), {0.037, 0.037, 0.037}, green});
+  s.ellipsoids.push_back({backproject(K, 296, 240, 0.47), {0.036, 0.02, 0.004}, green});
+  Rendered r = render(s);
+  r.frame.depth_m.setTo(0, r.ids == 0);
+  const double leaf_share = double(cv::countNonZero(r.ids == 1)) / cv::countNonZero(r.ids >= 0);
+  REQUIRE(leaf_share > 0.2);
+  REQUIRE(leaf_share < 0.4);
+  PipelineConfig cfg;
+  cfg.fruit_type = FruitType::Apple;
+  const EllipseCompletion ellipse(cfg.ellipse);
+  const PipelineResult res = run_pipeline(r.frame, cfg, ellipse);
+  INFO("status " << to_string(res.status));
+  REQUIRE(res.fruit);
+  // The disc cut (1.15 inscribed radii) takes a strip of the leaf along with
+  // the apple; its completion is then too wide (docs/method.md, "Green
+  // fruit without depth"), so only the mask is checked here.
+  CHECK(iou(res.fruit->mask_visible, r.ids == 0) >= 0.8);
+  CHECK(cv::countNonZero(res.fruit->mask_visible & (r.ids == 1)) <= 0.2 * cv::countNonZero(res.fruit->mask_visible));
+  cfg.fruit.depthless_green_core_coverage = false;
+  CHECK(run_pipeline(r.frame, cfg, ellipse).status == Status::NoFruit);
+}
