@@ -200,9 +200,8 @@ TEST_CASE("a green apple without depth touching a leaf with readings is judged b
   // its hue touching it on one side has readings on a quarter of the green
   // piece they make together. Judged over the whole piece, that piece had
   // readings enough to be left to the search with depth, which found no
-  // sphere there.
-  // Away from the image centre, which the search at the centre
-  // (target.centre_depthless) reads on its own.
+  // sphere there. The apple lies away from the image centre, which the
+  // search at the centre (target.centre_depthless) reads on its own.
   const Intrinsics K = centred_camera(480, 480, 917);
   const cv::Vec3b green{40, 150, 90};
   RayScene s;
@@ -222,8 +221,9 @@ TEST_CASE("a green apple without depth touching a leaf with readings is judged b
   INFO("status " << to_string(res.status));
   REQUIRE(res.fruit);
   // The disc cut (1.15 inscribed radii) takes a strip of the leaf along with
-  // the apple; its completion is then too wide (docs/method.md, "Green
-  // fruit without depth"), so only the mask is checked here.
+  // the apple; its completion is then too wide (docs/method.md, "Readings
+  // on the core, and ripe blobs beside green fruit"), so only the mask is
+  // checked here.
   CHECK(iou(res.fruit->mask_visible, r.ids == 0) >= 0.8);
   CHECK(cv::countNonZero(res.fruit->mask_visible & (r.ids == 1)) <= 0.2 * cv::countNonZero(res.fruit->mask_visible));
   cfg.fruit.depthless_green_core_coverage = false;
