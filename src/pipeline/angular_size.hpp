@@ -10,6 +10,12 @@
 
 namespace pushview {
 
+// The centre of box in image pixels (pixel (0,0) is the centre of the
+// top-left pixel).
+inline Eigen::Vector2d box_centre_px(const cv::Rect& box) {
+  return {box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1)};
+}
+
 // 2 tan of half the angle between the rays through the outer edges of box,
 // across its middle row and down its middle column: a sphere's diameter
 // over its distance. On the optical axis this is the box's size over fx and

@@ -169,8 +169,8 @@ cv::Mat checked_completion(const CompletionInput& cin, const cv::Rect& roi, cons
   if (!g.enabled || completion.name() == "ellipse") return full;
   auto excess = [&](const cv::Mat& m) {
     const cv::Rect box = image_box(m, roi);
-    const Eigen::Vector2d centre(box.x + 0.5 * (box.width - 1), box.y + 0.5 * (box.height - 1));
-    return range_excess(completed_size_m(box, centre, K, cin.fruit_depth_m).maxCoeff(), profile, g.size_tolerance);
+    return range_excess(completed_size_m(box, box_centre_px(box), K, cin.fruit_depth_m).maxCoeff(), profile,
+                        g.size_tolerance);
   };
   const double own = excess(full);
   if (own <= 0) return full;
