@@ -23,7 +23,8 @@ template <class F> void visit(FruitProfile& p, F&& f) {
   f("min_diameter_m", p.min_diameter_m); f("max_diameter_m", p.max_diameter_m);
 }
 template <class F> void visit(FruitShapeConfig& c, F&& f) {
-  f("reject_non_spheres", c.reject_non_spheres); f("min_support_disc", c.min_support_disc);
+  f("reject_non_spheres", c.reject_non_spheres); f("flat_sphere_vs_plane", c.flat_sphere_vs_plane); f("flat_min_readings_share", c.flat_min_readings_share);
+  f("min_support_disc", c.min_support_disc);
   f("min_points", c.min_points); f("sphere_radius_lo", c.sphere_radius_lo);
   f("sphere_radius_hi", c.sphere_radius_hi); f("max_rms_radii", c.max_rms_radii);
   f("rms_noise_per_m2", c.rms_noise_per_m2); f("noisy_sphere_vs_plane", c.noisy_sphere_vs_plane);

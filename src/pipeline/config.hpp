@@ -172,6 +172,15 @@ struct FruitShapeConfig {
   // than any fruit is dropped. Off by default: on benchmarks/scenes it drops
   // real targets (completion IoU 0.61 -> 0.51), see docs/method.md.
   bool reject_non_spheres = false;
+  // Whatever reject_non_spheres says, a ripe-coloured candidate whose depth
+  // a plane fits better than the fruit's sphere does (the sphere's RMS over
+  // flat_sphere_vs_plane times the best plane's) is dropped: lit bark and
+  // stems fall in the ripe windows and are flat or a thin cylinder, and a
+  // fruit's visible part, however noisy, never fits a plane that much
+  // better (docs/method.md, "Ripe-coloured blobs that are flat"). 0: off.
+  // Only judged when depth reads on flat_min_readings_share of the part.
+  double flat_sphere_vs_plane = 1.5;
+  double flat_min_readings_share = 0.5;
   double min_support_disc = 0.3;   // judged only when the visible part covers this share of the expected disc
   int min_points = 40;             // and has this many depth readings (subsampled)
   double sphere_radius_lo = 0.5;   // fitted radius at least this times the smallest plausible radius

@@ -680,7 +680,8 @@ std::vector<FruitBlob> split_cluster(const FruitBlob& cluster, const cv::Rect& b
 
 // Shape evidence (fruit_shape.hpp): a green candidate must show a fruit's
 // sphere in the depth and a convex outline; a ripe-coloured one is dropped
-// only when its depth is clearly no fruit (flat, concave or too large).
+// when its depth is flatter than a sphere, or (reject_non_spheres, the
+// yellow window) clearly no fruit: flat, concave or too large.
 bool shape_accepts(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics& K, const Candidate& c,
                    const FruitSegmentationConfig& cfg) {
   // The yellow window holds bark and dry leaves too: the depth must not say
@@ -688,8 +689,11 @@ bool shape_accepts(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics&
   const bool yellow = c.profile == &cfg.apple_yellow;
   if (c.green && c.depthless)  // no depth to show a sphere: the outline alone
     return round_outline(b.mask(b.bbox), cfg.depthless_green_min_solidity, cfg.depthless_green_max_aspect);
-  if (!c.green && !cfg.shape.reject_non_spheres && !yellow) return true;
+  const bool judge_round = c.green || cfg.shape.reject_non_spheres || yellow;
+  if (!judge_round && cfg.shape.flat_sphere_vs_plane <= 0) return true;
   const ShapeEvidence ev = fruit_shape_evidence(b.mask, depth_m, b.bbox, K, b.depth_median_m, *c.profile, cfg.shape);
+  if (!c.green && ev.judged && ev.flat) return false;
+  if (!judge_round) return true;
   if (c.green) {
     // Found by votes alone (no front in view), or cut into a crescent, it
     // must be clearly a sphere.

@@ -47,6 +47,7 @@ SphereFit fit_depth_sphere(const cv::Mat& mask, const cv::Mat& depth_m, const cv
   int total = 0;
   for (int r = b.y; r < b.y + b.height; ++r)
     for (int c = b.x; c < b.x + b.width; ++c) total += (mask.at<uchar>(r, c) && depth_m.at<float>(r, c) > 0) ? 1 : 0;
+  fit.readings = total;
   if (total < 10) return fit;
   const int stride = std::max(1, static_cast<int>(std::sqrt(double(total) / kMaxFitPoints)));
   std::vector<Eigen::Vector3d> pts;
@@ -143,6 +144,10 @@ ShapeEvidence fruit_shape_evidence(const cv::Mat& mask, const cv::Mat& depth_m, 
                 ev.fit.rms_m <= cfg.noisy_sphere_vs_plane * ev.fit.plane_rms_m &&
                 ev.fit.center_m.z() - z_median >= cfg.noisy_min_bulge_radii * ev.fit.radius_m));
   ev.not_round = ev.fit.center_m.z() <= z_median || ev.fit.radius_m > r_hi;
+  // A patch of readings on a fruit is as flat as any surface there: only
+  // readings over most of the visible part can say flat.
+  ev.flat = cfg.flat_sphere_vs_plane > 0 && ev.fit.readings >= cfg.flat_min_readings_share * area &&
+            ev.fit.rms_m > cfg.flat_sphere_vs_plane * ev.fit.plane_rms_m;
   return ev;
 }
 

@@ -23,6 +23,7 @@ struct SphereFit {
   double plane_rms_m = 0;  // RMS distance of the same points to their best plane
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
   int points = 0;
+  int readings = 0;  // depth readings in the mask inside the box, before subsampling
 };
 
 // Sphere through the valid depth pixels (z > 0) of `mask` inside `box` of
@@ -42,6 +43,7 @@ struct ShapeEvidence {
   bool judged = false;   // the visible part is large enough, with enough depth, to judge
   bool sphere = false;   // its depth is a fruit-sized sphere bulging towards the camera
   bool not_round = false;  // its depth is flat, concave or a sphere larger than any fruit
+  bool flat = false;     // a plane fits its depth clearly better than a sphere (FruitShapeConfig::flat_sphere_vs_plane)
   double solidity = 0;   // area / convex hull area of the visible part
   SphereFit fit;
 };
