@@ -16,10 +16,12 @@ rgb, dep = [], []
 for v in range(H):
     r, d = bytearray(), bytearray()
     for u in range(W):
-        inside = (u - 160) ** 2 + (v - 120) ** 2 < 18 ** 2
+        r2 = (u - 160) ** 2 + (v - 120) ** 2
+        inside = r2 < 18 ** 2
         bar = 124 <= v < 132
         if bar: r += bytes([96, 78, 62]); z = 550
-        elif inside: r += bytes([240, 130, 20]); z = 600
+        # an orange's front: a sphere of 36 mm (18 px at 0.6 m, 2 mm per px), nearest at 600 mm
+        elif inside: r += bytes([240, 130, 20]); z = round(636 - math.sqrt(max(0.0, 36 ** 2 - 4 * r2)))
         else: r += bytes([70, 110, 60]); z = 1500
         d += z.to_bytes(2, 'big')
     rgb.append(bytes(r)); dep.append(bytes(d))
