@@ -28,12 +28,6 @@ const cv::Vec3b kLeafYellowGreen{40, 150, 120};  // a leaf of nearly the same hu
 const cv::Vec3b kLeafGreen{50, 140, 90};
 const cv::Vec3b kBark{62, 78, 96};
 
-Intrinsics d435() {
-  Intrinsics K;
-  K.width = 640, K.height = 480, K.fx = K.fy = 615.0, K.cx = 319.5, K.cy = 239.5;
-  return K;
-}
-
 Intrinsics azure_kinect() {
   Intrinsics K;
   K.width = 1920, K.height = 1080, K.fx = K.fy = 917.0, K.cx = 959.5, K.cy = 539.5;

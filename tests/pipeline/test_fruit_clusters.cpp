@@ -23,12 +23,6 @@ using namespace pushview::test;
 
 namespace {
 
-Intrinsics d435() {
-  Intrinsics K;
-  K.width = 640, K.height = 480, K.fx = K.fy = 615.0, K.cx = 319.5, K.cy = 239.5;
-  return K;
-}
-
 Intrinsics azure_kinect() {
   Intrinsics K;
   K.width = 1920, K.height = 1080, K.fx = K.fy = 917.0, K.cx = 959.5, K.cy = 539.5;

@@ -17,12 +17,6 @@ namespace {
 const cv::Vec3b kRedApple{40, 35, 190};
 const cv::Vec3b kSunlitBark{40, 110, 200};  // orange-brown (OpenCV hue ~13): inside the orange window
 
-Intrinsics d435() {
-  Intrinsics K;
-  K.width = 640, K.height = 480, K.fx = K.fy = 615.0, K.cx = 319.5, K.cy = 239.5;
-  return K;
-}
-
 // A short piece of sunlit bark beside an apple, both at about 0.9 m.
 Rendered bark_and_apple() {
   RayScene s;

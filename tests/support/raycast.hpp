@@ -30,6 +30,13 @@ struct Cylinder {
   cv::Vec3b bgr;
 };
 
+// A RealSense D435's colour camera at 640x480.
+inline Intrinsics d435() {
+  Intrinsics K;
+  K.width = 640, K.height = 480, K.fx = K.fy = 615.0, K.cx = 319.5, K.cy = 239.5;
+  return K;
+}
+
 struct RayScene {
   Intrinsics K;
   std::vector<Ellipsoid> ellipsoids;
