@@ -82,7 +82,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("max_hole_fraction", c.max_hole_fraction);
   f("min_fill_ratio", c.min_fill_ratio);
   f("max_candidates", c.max_candidates); f("open_kernel_px", c.open_kernel_px);
-  f("merge_depth_m", c.merge_depth_m); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
+  f("merge_depth_m", c.merge_depth_m); f("dark_search", c.dark_search); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
   f("request_window_diameters", c.request_window_diameters);
   f("request_contained_first", c.request_contained_first); f("request_sphere_first", c.request_sphere_first);
   f("pale_sat_floor_scale", c.pale_sat_floor_scale);

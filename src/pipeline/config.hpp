@@ -351,6 +351,11 @@ struct FruitSegmentationConfig {
   // Set by the pipeline for that second search only; not a key of the file.
   bool depthless_pass = false;
   double hole_reach_diameters = 0.08;
+  // When every search finds no fruit (auto) or none at the named pixel, one
+  // more with every profile's value floor divided by the gain by which the
+  // value normalisation of `colour_constancy` would brighten the frame (an
+  // underexposed frame; docs/method.md, "Dark frames"). false: no_fruit.
+  bool dark_search = true;
   double min_depth_coverage = 0.2;  // share of a piece with a depth reading; less is colour without depth
   double max_piece_vs_diameter = 1.6;   // a piece wider than this times the expected diameter is no fruit
   double max_merged_vs_diameter = 1.25; // merged pieces stay within this times the expected diameter

@@ -13,6 +13,7 @@
 #include "pipeline/angular_size.hpp"
 #include "pipeline/branch_depth.hpp"
 #include "pipeline/branch_segmentation.hpp"
+#include "pipeline/colour_constancy.hpp"
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_appendages.hpp"
 #include "pipeline/fruit_at_pixel.hpp"
@@ -434,6 +435,30 @@ FruitSegmentationConfig pale_config(const FruitSegmentationConfig& fruit) {
   return fc;
 }
 
+// The dark search (fruit.dark_search, docs/method.md "Dark frames"): in an
+// underexposed frame fruit falls under the profiles' value floors, which a
+// gain would lift it over with its hue unchanged. The floors' scale is one
+// over the brightening gain of the value normalisation (colour_constancy's
+// value_percentile, value_target, max_gain), or 0 when it would not
+// brighten the frame (no such search).
+double dark_floor_scale(const Frame& f, const PipelineConfig& cfg) {
+  if (!cfg.fruit.dark_search) return 0;
+  ColourConstancyConfig value_only = cfg.colour_constancy;
+  value_only.white_balance = false;
+  const double gain = colour_constancy_gains(f.bgr, cv::Mat(), value_only).bgr[0];
+  return gain > 1.0 ? 1.0 / gain : 0;
+}
+
+// The segmentation config of that search: every profile's value floor
+// times `scale`.
+FruitSegmentationConfig dark_config(const FruitSegmentationConfig& fruit, double scale) {
+  FruitSegmentationConfig fc = fruit;
+  for (FruitProfile* p : {&fc.apple, &fc.lemon, &fc.orange, &fc.apple_yellow, &fc.apple_green, &fc.lemon_green,
+                          &fc.orange_green})
+    p->val_min *= scale;
+  return fc;
+}
+
 // The central window of `share` of the frame's width and height
 // (target.centre_window_share).
 cv::Rect central_window(const cv::Size& image, double share) {
@@ -562,6 +587,9 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     candidates = segment_fruit_without_depth(hsv, f, cfg, type, max_candidates);
   if (!cfg.target_px && candidates.empty() && pale_search(cfg.fruit))
     candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, pale_config(cfg.fruit), type, max_candidates);
+  if (!cfg.target_px && candidates.empty())
+    if (const double dark = dark_floor_scale(f, cfg); dark > 0)
+      candidates = segment_fruit_candidates(hsv, f.depth_m, f.K, dark_config(cfg.fruit, dark), type, max_candidates);
   clock.lap("fruit_segmentation");
   r.target_source = cfg.target_px ? TargetSource::Request : TargetSource::Auto;
   const FruitBlob* blob = nullptr;
@@ -621,6 +649,12 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     pc.fruit = pale_config(cfg.fruit);
     blob = request_contained_first(candidates, hsv, f, pc, type, max_candidates);
   }
+  if (cfg.target_px && !blob)
+    if (const double dark = dark_floor_scale(f, cfg); dark > 0) {
+      PipelineConfig dc = cfg;
+      dc.fruit = dark_config(cfg.fruit, dark);
+      blob = request_contained_first(candidates, hsv, f, dc, type, max_candidates);
+    }
   clock.lap("target_choice");
   if (!blob) {
     r.status = Status::NoFruit;
