@@ -23,8 +23,8 @@ template <class F> void visit(FruitProfile& p, F&& f) {
   f("min_diameter_m", p.min_diameter_m); f("max_diameter_m", p.max_diameter_m);
 }
 template <class F> void visit(FruitShapeConfig& c, F&& f) {
-  f("reject_non_spheres", c.reject_non_spheres); f("flat_sphere_vs_plane", c.flat_sphere_vs_plane); f("flat_min_readings_share", c.flat_min_readings_share);
-  f("min_support_disc", c.min_support_disc);
+  f("reject_non_spheres", c.reject_non_spheres); f("flat_sphere_vs_plane", c.flat_sphere_vs_plane);
+  f("flat_min_readings_share", c.flat_min_readings_share); f("min_support_disc", c.min_support_disc);
   f("min_points", c.min_points); f("sphere_radius_lo", c.sphere_radius_lo);
   f("sphere_radius_hi", c.sphere_radius_hi); f("max_rms_radii", c.max_rms_radii);
   f("rms_noise_per_m2", c.rms_noise_per_m2); f("noisy_sphere_vs_plane", c.noisy_sphere_vs_plane);
@@ -82,7 +82,8 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("centrality_sigma_diagonal", c.centrality_sigma_diagonal); f("max_hole_fraction", c.max_hole_fraction);
   f("min_fill_ratio", c.min_fill_ratio);
   f("max_candidates", c.max_candidates); f("open_kernel_px", c.open_kernel_px);
-  f("merge_depth_m", c.merge_depth_m); f("dark_search", c.dark_search); f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
+  f("merge_depth_m", c.merge_depth_m); f("dark_search", c.dark_search);
+  f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
   f("request_window_diameters", c.request_window_diameters);
   f("request_contained_first", c.request_contained_first); f("request_sphere_first", c.request_sphere_first);
   f("pale_sat_floor_scale", c.pale_sat_floor_scale);
