@@ -692,7 +692,7 @@ bool shape_accepts(const FruitBlob& b, const cv::Mat& depth_m, const Intrinsics&
   const bool judge_round = c.green || cfg.shape.reject_non_spheres || yellow;
   if (!judge_round && cfg.shape.flat_sphere_vs_plane <= 0) return true;
   const ShapeEvidence ev = fruit_shape_evidence(b.mask, depth_m, b.bbox, K, b.depth_median_m, *c.profile, cfg.shape);
-  if (!c.green && ev.judged && ev.flat) return false;
+  if (!c.green && ev.flat) return false;  // flat is only ever set on a judged part
   if (!judge_round) return true;
   if (c.green) {
     // Found by votes alone (no front in view), or cut into a crescent, it

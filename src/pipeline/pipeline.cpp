@@ -425,14 +425,22 @@ bool pale_search(const FruitSegmentationConfig& fruit) {
   return fruit.pale_sat_floor_scale > 0 && fruit.pale_sat_floor_scale != 1.0;
 }
 
+// The segmentation config with every profile's saturation and value floors
+// scaled (the pale and the dark searches below).
+FruitSegmentationConfig with_scaled_floors(const FruitSegmentationConfig& fruit, double sat_scale, double val_scale) {
+  FruitSegmentationConfig fc = fruit;
+  for (FruitProfile* p : {&fc.apple, &fc.lemon, &fc.orange, &fc.apple_yellow, &fc.apple_green, &fc.lemon_green,
+                          &fc.orange_green}) {
+    p->sat_min *= sat_scale;
+    p->val_min *= val_scale;
+  }
+  return fc;
+}
+
 // The segmentation config of that search: every profile's saturation floor
 // times fruit.pale_sat_floor_scale.
 FruitSegmentationConfig pale_config(const FruitSegmentationConfig& fruit) {
-  FruitSegmentationConfig fc = fruit;
-  for (FruitProfile* p : {&fc.apple, &fc.lemon, &fc.orange, &fc.apple_yellow, &fc.apple_green, &fc.lemon_green,
-                          &fc.orange_green})
-    p->sat_min *= fruit.pale_sat_floor_scale;
-  return fc;
+  return with_scaled_floors(fruit, fruit.pale_sat_floor_scale, 1.0);
 }
 
 // The dark search (fruit.dark_search, docs/method.md "Dark frames"): in an
@@ -452,11 +460,7 @@ double dark_floor_scale(const Frame& f, const PipelineConfig& cfg) {
 // The segmentation config of that search: every profile's value floor
 // times `scale`.
 FruitSegmentationConfig dark_config(const FruitSegmentationConfig& fruit, double scale) {
-  FruitSegmentationConfig fc = fruit;
-  for (FruitProfile* p : {&fc.apple, &fc.lemon, &fc.orange, &fc.apple_yellow, &fc.apple_green, &fc.lemon_green,
-                          &fc.orange_green})
-    p->val_min *= scale;
-  return fc;
+  return with_scaled_floors(fruit, 1.0, scale);
 }
 
 // The central window of `share` of the frame's width and height

@@ -30,13 +30,6 @@ struct Cylinder {
   cv::Vec3b bgr;
 };
 
-// A RealSense D435's colour camera at 640x480.
-inline Intrinsics d435() {
-  Intrinsics K;
-  K.width = 640, K.height = 480, K.fx = K.fy = 615.0, K.cx = 319.5, K.cy = 239.5;
-  return K;
-}
-
 struct RayScene {
   Intrinsics K;
   std::vector<Ellipsoid> ellipsoids;
@@ -153,6 +146,9 @@ inline Intrinsics centred_camera(int w, int h, double f) {
   K.width = w, K.height = h, K.fx = K.fy = f, K.cx = 0.5 * (w - 1), K.cy = 0.5 * (h - 1);
   return K;
 }
+
+// A RealSense D435's colour camera at 640x480.
+inline Intrinsics d435() { return centred_camera(640, 480, 615.0); }
 
 // Stereo-like depth noise on the valid readings: sigma = sigma_per_m2 z^2.
 inline void add_depth_noise(cv::Mat& depth_m, std::mt19937& rng, double sigma_per_m2) {
