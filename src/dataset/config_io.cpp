@@ -137,6 +137,7 @@ template <class F> void visit(Hough2DConfig& c, F&& f) {
   f("min_length_px", c.min_length_px); f("max_gap_px", c.max_gap_px); f("rho_th_px", c.rho_th_px);
   f("theta_th_rad", c.theta_th_rad); f("max_segments", c.max_segments);
   f("reference_width_px", c.reference_width_px); f("similar_strips_touch", c.similar_strips_touch);
+  f("thin_ridges", c.thin_ridges);
 }
 template <class F> void visit(Hough3DConfig& c, F&& f) {
   f("d_pi_m", c.d_pi_m); f("extent_margin_px", c.extent_margin_px);

@@ -566,6 +566,14 @@ struct Hough2DConfig {
   // within rho_th_px and were merged into one. false: the printed rule.
   bool similar_strips_touch = true;
   int max_segments = 40;             // longest kept; bounds the 3D stage's work
+  // The ridge the Hough runs on: the distance transform's near-maxima at
+  // least a pixel inside the half-resolution mask, and, away from thick
+  // parts, those of thin parts too, so that a twig one or two pixels wide
+  // there (5-10 mm at 1 m) has a connected ridge (docs/method.md, "Thin
+  // branches' ridges"). false: the first alone; cv::DIST_L2's 3x3 mask gives
+  // 0.955 beside the edge, so a thin twig kept its odd diagonal pixels, a
+  // dotted line HoughLinesP does not join.
+  bool thin_ridges = true;
 };
 
 // Algorithm 1: the 3D extension of the Hough transform.

@@ -87,7 +87,17 @@ std::vector<BranchSegment2D> detect_segments_2d(const cv::Mat& branch_mask, cons
   cv::threshold(small, small, 127, 255, cv::THRESH_BINARY);
   cv::distanceTransform(small, dist, cv::DIST_L2, 3);
   cv::dilate(dist, dil, cv::Mat());
-  ridge = (dist >= dil - 0.75f) & (dist >= 1.0f);  // near-maxima: a connected ridge, not a dotted one
+  // Near-maxima of the distance transform, a full pixel inside the mask.
+  ridge = (dist >= dil - 0.75f) & (dist >= 1.0f);
+  if (cfg.thin_ridges) {
+    // A part one or two pixels wide has no such pixel (0.955 beside the
+    // edge with cv::DIST_L2's 3x3 mask): its pixels are its ridge, unless
+    // within 3 px of a part 3 px wide or more, where they are the ragged
+    // edge or holes of a thick branch, not a twig.
+    cv::Mat near_thick;
+    cv::dilate(dist >= 1.5f, near_thick, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
+    ridge |= (dist > 0.5f) & (dil < 1.0f) & ~near_thick;
+  }
   std::vector<cv::Vec4i> raw;
   // Pixel lengths are for an image reference_width_px wide (config.hpp).
   const double px_scale = cfg.reference_width_px > 0 ? branch_mask.cols / cfg.reference_width_px : 1.0;

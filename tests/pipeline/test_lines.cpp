@@ -122,6 +122,42 @@ TEST_CASE("similar 2D lines side by side are one branch only when their strips t
   CHECK(remove_similar_lines(thick, 25, M_PI / 6, 2.0).size() == 1);
 }
 
+namespace {
+
+// Longest share of the segment a..b that one found segment within 3 degrees
+// of its direction covers (its end points within 3 px of a..b's line).
+double covered_share(const std::vector<BranchSegment2D>& found, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = (b - a).normalized();
+  const double len = (b - a).norm();
+  double best = 0;
+  for (const auto& s : found) {
+    const Eigen::Vector2d e = s.seg.p1_px - s.seg.p0_px;
+    if (std::abs(e.normalized().dot(d)) < std::cos(3.0 * M_PI / 180.0)) continue;
+    auto off = [&](const Eigen::Vector2d& p) { const Eigen::Vector2d w = p - a; return std::abs(w.x() * d.y() - w.y() * d.x()); };
+    if (off(s.seg.p0_px) > 3 || off(s.seg.p1_px) > 3) continue;
+    const double t0 = (s.seg.p0_px - a).dot(d), t1 = (s.seg.p1_px - a).dot(d);
+    best = std::max(best, (std::min(len, std::max(t0, t1)) - std::max(0.0, std::min(t0, t1))) / len);
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("a twig one or two pixels wide at the Hough's half resolution is one 2D segment", "[hough2d]") {
+  // A 3 px wide twig (5 mm at 1 m on a D435) at four angles: at half
+  // resolution hardly a pixel of it lies a full pixel inside the mask.
+  for (const double angle_deg : {0.0, 20.0, 45.0, 80.0}) {
+    cv::Mat mask = cv::Mat::zeros(480, 640, CV_8UC1);
+    const Eigen::Vector2d a(120, 300);
+    const Eigen::Vector2d b = a + 260 * Eigen::Vector2d(std::cos(angle_deg * M_PI / 180), -std::sin(angle_deg * M_PI / 180));
+    cv::line(mask, cv::Point(int(a.x()), int(a.y())), cv::Point(int(b.x()), int(b.y())), cv::Scalar(255), 2);  // 3 px wide
+    Hough2DConfig cfg;
+    CHECK(covered_share(detect_segments_2d(mask, cfg), a, b) > 0.8);
+    cfg.thin_ridges = false;  // the ridge a full pixel inside: a dotted line or none
+    CHECK(covered_share(detect_segments_2d(mask, cfg), a, b) < 0.5);
+  }
+}
+
 TEST_CASE("the rotation of Algorithm 1 takes the plane normal onto z", "[hough3d]") {
   for (const Eigen::Vector3d& n : {Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(0, 0, -1), Eigen::Vector3d(1, 0, 0)}) {
     const Eigen::Matrix3d R = rotation_normal_to_z(n.normalized());
