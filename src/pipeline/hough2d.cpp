@@ -96,7 +96,7 @@ std::vector<BranchSegment2D> detect_segments_2d(const cv::Mat& branch_mask, cons
     // edge or holes of a thick branch, not a twig.
     cv::Mat near_thick;
     cv::dilate(dist >= 1.5f, near_thick, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
-    ridge |= (dist > 0.5f) & (dil < 1.0f) & ~near_thick;
+    ridge |= small & (dil < 1.0f) & ~near_thick;
   }
   std::vector<cv::Vec4i> raw;
   // Pixel lengths are for an image reference_width_px wide (config.hpp).

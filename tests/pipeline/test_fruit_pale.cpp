@@ -70,14 +70,14 @@ void check_found_by_last_search(const Rendered& r, void (*off)(PipelineConfig&))
 TEST_CASE("a pale fruit is found with relaxed saturation floors, at a named pixel and without one; no_fruit with the "
           "profiles' floors",
           "[fruit][target]") {
-  check_found_by_last_search(pale_orange(centred_camera(640, 480, 615), 0.9),
+  check_found_by_last_search(pale_orange(d435(), 0.9),
                              [](PipelineConfig& c) { c.fruit.pale_sat_floor_scale = 1.0; });
 }
 
 TEST_CASE("without a named pixel, the pale search runs only when the search finds no fruit", "[fruit][target]") {
   // The same pale orange with a ripe one beside it: the ripe one is the
   // only candidate, whatever the scale.
-  const Intrinsics K = centred_camera(640, 480, 615);
+  const Intrinsics K = d435();
   RayScene s;
   s.K = K;
   s.background = cv::Vec3b{235, 225, 215};
@@ -95,7 +95,7 @@ TEST_CASE("without a named pixel, the pale search runs only when the search find
 TEST_CASE("a fruit in an underexposed frame is found with the value floors scaled, at a named pixel and without one; "
           "no_fruit with the profiles' floors",
           "[fruit][target]") {
-  const Rendered r = dark_orange(centred_camera(640, 480, 615), 0.9);
+  const Rendered r = dark_orange(d435(), 0.9);
   cv::Mat hsv, v;
   cv::cvtColor(r.frame.bgr, hsv, cv::COLOR_BGR2HSV);
   cv::extractChannel(hsv, v, 2);
@@ -106,7 +106,7 @@ TEST_CASE("a fruit in an underexposed frame is found with the value floors scale
 }
 
 TEST_CASE("the same orange exposed normally is found without the dark search", "[fruit][target]") {
-  const Intrinsics K = centred_camera(640, 480, 615);
+  const Intrinsics K = d435();
   Rendered r = dark_orange(K, 0.9);
   r.frame.bgr.convertTo(r.frame.bgr, CV_8UC3, 1 / 0.08);
   PipelineConfig cfg;
