@@ -4,8 +4,8 @@
 // With --seeds FILE, each line "id fruit lighting level seed [key=value ...]"
 // makes one scene (benchmarks/scenes/seeds.txt; '#' starts a comment); the
 // optional keys are variety, cluster, decoys, ev, cast (R,G,B), camera
-// (d435 | azure_kinect), fatten and mixed, as the options of the same names
-// (--depth-fattening, --depth-mixed).
+// (d435 | azure_kinect), fatten, mixed and holes, as the options of the same
+// names (--depth-fattening, --depth-mixed, --dark-holes).
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -55,6 +55,9 @@ void register_synth(CLI::App& app) {
   sub->add_option("--depth-mixed", o->base.depth_mixed_share,
                   "share of the silhouette pixels kept that read between both sides, 0-1 (time-of-flight "
                   "flying pixels; 0: none, the default)");
+  sub->add_option("--dark-holes", o->base.dark_holes,
+                  "what the depth's holes on dark surfaces follow: daylight (the lit scene, the default and the "
+                  "committed scenes) | sensor (the depth sensor's own light: a dusk frame reads as a sunlit one)");
   sub->add_option("--min-z", o->base.min_z_m, "nearest target depth in m (0.4)");
   sub->add_option("--max-z", o->base.max_z_m, "farthest target depth in m (1.5)");
   auto* cam = sub->add_option("--camera", o->camera,

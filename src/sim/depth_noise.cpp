@@ -44,15 +44,21 @@ namespace {
 // are given in pixels: the D435 colour stream at 640x480.
 constexpr double kReferenceFocalPx = 615.0;
 
-// Pixels that read nothing for reasons of the surface: too dark, or a glint.
+cv::Mat luminance(const cv::Mat& bgr) {
+  cv::Mat lum;
+  cv::cvtColor(bgr, lum, cv::COLOR_BGR2GRAY);
+  lum.convertTo(lum, CV_32F, 1.0 / 255.0);
+  return lum;
+}
+
+// Pixels that read nothing for reasons of the surface: too dark under the
+// sensor's own light (sensor_bgr), or a glint of the daylight (lit_bgr).
 // Holes come in clumps (the matcher or the pixel fails over a patch): a
 // smooth random field at 1/3 resolution below the local drop probability.
-cv::Mat surface_holes(const cv::Mat& lit_bgr, const DepthModel& dm, cv::RNG& rng) {
+cv::Mat surface_holes(const cv::Mat& lit_bgr, const cv::Mat& sensor_bgr, const DepthModel& dm, cv::RNG& rng) {
   const int H = lit_bgr.rows, W = lit_bgr.cols;
-  cv::Mat lum;
-  cv::cvtColor(lit_bgr, lum, cv::COLOR_BGR2GRAY);
-  lum.convertTo(lum, CV_32F, 1.0 / 255.0);
-  cv::Mat glint = lum > dm.glint_level;
+  const cv::Mat lum = luminance(sensor_bgr);
+  cv::Mat glint = luminance(lit_bgr) > dm.glint_level;
   cv::dilate(glint, glint, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   cv::Mat coarse((H + 2) / 3 + 1, (W + 2) / 3 + 1, CV_32F), field;
   rng.fill(coarse, cv::RNG::UNIFORM, 0.0, 1.0);
@@ -94,7 +100,7 @@ cv::Mat fattened_z(const cv::Mat& z_m, const Intrinsics& K, const DepthModel& dm
 }  // namespace
 
 cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, const DepthModel& dm,
-                       const cv::Mat& lit_bgr) {
+                       const cv::Mat& lit_bgr, const cv::Mat& sensor_bgr) {
   const int H = z_m.rows, W = z_m.cols;
   cv::Mat valid(H, W, CV_8UC1, cv::Scalar(1));
   // Invalid band: a far pixel p is hidden from the second imager when a
@@ -130,8 +136,10 @@ cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, c
   cv::Mat surface;
   if (!lit_bgr.empty()) {
     CV_Assert(lit_bgr.size() == z_m.size() && lit_bgr.type() == CV_8UC3);
+    const cv::Mat& own = sensor_bgr.empty() ? lit_bgr : sensor_bgr;
+    CV_Assert(own.size() == z_m.size() && own.type() == CV_8UC3);
     cv::RNG hole_rng(seed ^ 0x401Eu);  // own stream: the noise above stays as without holes
-    surface = surface_holes(lit_bgr, dm, hole_rng);
+    surface = surface_holes(lit_bgr, own, dm, hole_rng);
   }
   // The discontinuity band scales with the resolution (one pixel at 615 px).
   const int er = std::max(1, int(std::lround(K.fx / kReferenceFocalPx)));

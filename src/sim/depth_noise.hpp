@@ -13,8 +13,10 @@
 //    reading nearer than 0.5 m.
 // Both: dropouts at depth discontinuities (a band about one pixel per 615 px
 // of focal length wide), clumped holes on very dark surfaces (little IR
-// return) and on glints (specular highlights saturate the sensor), no
-// reading on the sky, and 16-bit quantisation in units of depth_scale_m.
+// return; dark in the daylight render, or with sensor_bgr under the
+// sensor's own light) and on glints (specular highlights saturate the
+// sensor), no reading on the sky, and 16-bit quantisation in units of
+// depth_scale_m.
 // Optional (fatten_px > 0, off in both presets so that committed scenes
 // stay as they were made): stereo foreground fattening. A block matcher's
 // window that straddles a silhouette matches the nearer, textured surface,
@@ -64,8 +66,10 @@ double depth_sigma_m(double z, const DepthModel& dm = {});
 
 // z_m: CV_32FC1 exact z in metres, 0 = no surface. lit_bgr (optional,
 // CV_8UC3 of the same size): the lit colour render before sensor effects,
-// for the dark and glint holes. Returns CV_16UC1.
+// for the glint holes, and for the dark holes unless sensor_bgr is given:
+// the render under the sensor's own light (active_sensor_light), since an
+// active sensor's return does not fade with the daylight. Returns CV_16UC1.
 cv::Mat simulate_depth(const cv::Mat& z_m, const Intrinsics& K, uint32_t seed, const DepthModel& dm = {},
-                       const cv::Mat& lit_bgr = cv::Mat());
+                       const cv::Mat& lit_bgr = cv::Mat(), const cv::Mat& sensor_bgr = cv::Mat());
 
 }  // namespace pushview::sim

@@ -150,4 +150,17 @@ LightingPreset lighting_preset(const std::string& name) {
   return p;
 }
 
+LightingPreset active_sensor_light(const LightingPreset& scene) {
+  LightingPreset p = scene;
+  p.sun_intensity = 0;
+  p.shadows = false;
+  p.fill_rgb = {1.0, 1.0, 1.0};
+  p.fill_intensity = 1.0;
+  p.ambient = 0.2;
+  p.leaf_translucency = 0;
+  p.background_gain = 1.0;
+  p.sky_top = p.sky_horizon = {0.85, 0.85, 0.85};  // the far background's haze: no daylight tint
+  return p;
+}
+
 }  // namespace pushview::sim

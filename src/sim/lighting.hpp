@@ -41,6 +41,17 @@ struct LightingPreset {
 
 // Throws std::invalid_argument for an unknown name.
 LightingPreset lighting_preset(const std::string& name);
+
+// The scene as the depth sensor's own light sees it: an active sensor
+// (a stereo camera's projector, a time-of-flight emitter) lights the scene
+// from the camera in the near infrared, so what it gets back depends on the
+// surfaces and their angle, not on the daylight. No sun, a white headlight,
+// no glow of backlit leaves, the far background at its own brightness and
+// hazed towards a neutral grey; the background kind stays the scene's.
+// Only the depth model's dark holes read it (depth_noise.hpp, with
+// --dark-holes sensor); glints stay the daylight's, whose infrared
+// saturates the sensor.
+LightingPreset active_sensor_light(const LightingPreset& scene);
 const std::vector<std::string>& lighting_names();  // the five presets of the benchmark
 const std::vector<std::string>& stress_lighting_names();  // dusk_dim, backlit_hard
 

@@ -74,6 +74,7 @@ json model_to_json_value(const SceneModel& m) {
   // Written only when set, so that scenes made without it keep their files.
   if (m.depth_fatten_px > 0) j["depth_fatten_px"] = r6(m.depth_fatten_px);
   if (m.depth_mixed_share > 0) j["depth_mixed_share"] = r6(m.depth_mixed_share);
+  if (m.dark_holes_own_light) j["dark_holes"] = "sensor";
   j["variety"] = m.variety;
   j["cluster"] = m.cluster;
   json dc = json::array();
@@ -149,6 +150,7 @@ SceneModel read_model(const json& j) {
   m.sensor = j.value("sensor", std::string("d435"));
   m.depth_fatten_px = j.value("depth_fatten_px", 0.0);
   m.depth_mixed_share = j.value("depth_mixed_share", 0.0);
+  m.dark_holes_own_light = j.value("dark_holes", std::string("daylight")) == "sensor";
   m.variety = j.value("variety", std::string());
   m.cluster = j.value("cluster", 1);
   if (j.contains("decoys"))

@@ -93,6 +93,7 @@ struct SceneModel {
   std::string sensor = "d435";   // depth sensor model: d435 | azure_kinect (depth_noise.hpp)
   double depth_fatten_px = 0;    // stereo foreground fattening (DepthModel::fatten_px); 0: none
   double depth_mixed_share = 0;  // mixed pixels at silhouettes (DepthModel::mixed_p); 0: none
+  bool dark_holes_own_light = false;  // dark holes under the sensor's own light, not the daylight
   std::string variety = "";      // fruit colour variety (tree_builder.hpp), informative
   int cluster = 1;               // fruits in the target's cluster (the target included)
   std::vector<BranchSeg> branches;

@@ -126,8 +126,9 @@ struct SceneRenderer::Impl {
 SceneRenderer::SceneRenderer(int width, int height) : impl_(std::make_unique<Impl>(width, height)) {}
 SceneRenderer::~SceneRenderer() = default;
 
-cv::Mat SceneRenderer::color(const SceneModel& m) {
-  const LightingPreset L = lighting_preset(m.lighting);
+cv::Mat SceneRenderer::color(const SceneModel& m) { return color(m, lighting_preset(m.lighting)); }
+
+cv::Mat SceneRenderer::color(const SceneModel& m, const LightingPreset& L) {
   const V sun_dir = m.sun_dir.norm() > 1e-9 ? V(m.sun_dir) : L.sun_dir;
   const int ti = m.target_index();
   const V focus = ti >= 0 ? m.fruits[ti].center : V(0, 0, 0.6);

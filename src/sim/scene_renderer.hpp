@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "sim/lighting.hpp"
 #include "sim/scene_model.hpp"
 
 namespace pushview::sim {
@@ -28,6 +29,8 @@ class SceneRenderer {
   SceneRenderer& operator=(const SceneRenderer&) = delete;
 
   cv::Mat color(const SceneModel& m);  // CV_8UC3 BGR, before sensor effects
+  // The same under another light (e.g. active_sensor_light of the scene's).
+  cv::Mat color(const SceneModel& m, const LightingPreset& L);
   // fruit_only >= 0: only fruit m.fruits[fruit_only] is drawn (its full mask).
   IdRender ids(const SceneModel& m, int fruit_only = -1);
 

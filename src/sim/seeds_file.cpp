@@ -54,7 +54,10 @@ bool apply_seed_key(const std::string& kv, SynthParams* p, std::string* why) {
     else if (key == "ev") p->exposure_ev = std::stod(val, &used);
     else if (key == "fatten") p->depth_fatten_px = std::stod(val, &used);
     else if (key == "mixed") p->depth_mixed_share = std::stod(val, &used);
-    else if (key == "cast") {
+    else if (key == "holes") {
+      if (val != "daylight" && val != "sensor") return *why = "bad value '" + val + "' for holes", false;
+      p->dark_holes = val, used = val.size();
+    } else if (key == "cast") {
       if (!parse_cast(val, &p->cast)) return *why = "cast must be R,G,B, got '" + val + "'", false;
       used = val.size();
     } else if (key == "camera") {

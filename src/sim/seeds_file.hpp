@@ -1,8 +1,9 @@
 // Seeds files of `pushview synth --seeds` (benchmarks/scenes/seeds.txt):
 // one scene a line, "id fruit lighting level seed [key=value ...]", '#'
 // starts a comment. The optional keys: variety, cluster, decoys, ev (stops),
-// cast (R,G,B gains), camera (a camera_preset name), fatten (px) and mixed
-// (a share), as --depth-fattening and --depth-mixed. Also the camera
+// cast (R,G,B gains), camera (a camera_preset name), fatten (px), mixed
+// (a share) and holes (daylight | sensor), as --depth-fattening,
+// --depth-mixed and --dark-holes. Also the camera
 // presets and the cast syntax shared with the command-line options.
 #pragma once
 

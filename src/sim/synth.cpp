@@ -58,7 +58,11 @@ Scene render_scene(const SceneModel& m, const std::string& id) {
   DepthModel dm = depth_model(m.sensor);
   dm.fatten_px = m.depth_fatten_px;
   dm.mixed_p = m.depth_mixed_share;
-  s.depth_raw = simulate_depth(all.z_m, m.camera, m.sensor_seed, dm, lit);
+  // With dark_holes_own_light the dark holes follow the sensor's own light,
+  // not the daylight: an active sensor reads a dim dusk frame or a backlit
+  // front as well as a sunlit one (lighting.hpp, active_sensor_light).
+  const cv::Mat own = m.dark_holes_own_light ? r.color(m, active_sensor_light(L)) : cv::Mat();
+  s.depth_raw = simulate_depth(all.z_m, m.camera, m.sensor_seed, dm, lit, own);
   for (size_t i = 0; i < m.fruits.size(); ++i) {
     const Fruit& f = m.fruits[i];
     SceneFruit sf;

@@ -315,6 +315,8 @@ void validate_params(const SynthParams& p) {
     throw std::invalid_argument("depth fattening must be 0-10 px");
   if (!(p.depth_mixed_share >= 0.0 && p.depth_mixed_share <= 1.0))
     throw std::invalid_argument("mixed-pixel share must be 0-1");
+  if (p.dark_holes != "daylight" && p.dark_holes != "sensor")
+    throw std::invalid_argument("unknown dark holes '" + p.dark_holes + "' (expected daylight or sensor)");
 }
 
 namespace {
@@ -681,6 +683,7 @@ SceneModel build_model(const SynthParams& p, int attempt, double cover) {
   b.m.sensor = p.sensor;
   b.m.depth_fatten_px = p.depth_fatten_px;
   b.m.depth_mixed_share = p.depth_mixed_share;
+  b.m.dark_holes_own_light = p.dark_holes == "sensor";
   b.m.exposure_ev = p.exposure_ev;
   b.m.cast = p.cast;
   place_target(b, p, attempt);

@@ -26,6 +26,10 @@ struct SynthParams {
   std::string sensor = "d435";    // depth model: d435 | azure_kinect (depth_noise.hpp)
   double depth_fatten_px = 0;     // stereo foreground fattening, px at 615 px focal (DepthModel::fatten_px)
   double depth_mixed_share = 0;   // time-of-flight mixed pixels at silhouettes (DepthModel::mixed_p)
+  // What the depth's dark holes follow: "daylight" (the lit render, as the
+  // committed scenes were made) or "sensor" (the sensor's own light,
+  // lighting.hpp active_sensor_light: a dusk frame reads as a sunlit one).
+  std::string dark_holes = "daylight";
   // Colour variety: apple red | bicolour | green | yellow, citrus ripe |
   // unripe (green-yellow); "auto" draws one from the seed.
   std::string variety = "auto";

@@ -1,7 +1,7 @@
 // The generator's orchard features: clusters of touching fruit, decoys that
 // are drawn but never annotated, fruit depth range, colour varieties, the
 // Azure-Kinect-like depth (field of view, ToF noise), sensor holes on dark
-// surfaces and glints, exposure and colour cast, and the seeds-file keys.
+// surfaces (under the sensor's own light) and glints, exposure and colour cast, and the seeds-file keys.
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -140,6 +140,46 @@ TEST_CASE("depth holes on very dark surfaces and on glints, clumped, none on mid
   CHECK(grey < 0.01);
 }
 
+TEST_CASE("dark holes follow the sensor's own light: a dim frame of a mid-grey surface reads, glints still drop") {
+  Intrinsics K;
+  cv::Mat z(480, 640, CV_32F, cv::Scalar(0.8f));
+  cv::Mat dim(480, 640, CV_8UC3, cv::Scalar(6, 6, 6));               // dusk: everything dark in daylight
+  dim(cv::Rect(440, 0, 200, 480)).setTo(cv::Scalar(255, 255, 255));   // but a glint
+  cv::Mat own(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));          // mid-grey under the projector
+  own(cv::Rect(0, 0, 200, 480)).setTo(cv::Scalar(4, 4, 4));           // a black surface stays black
+  const cv::Mat d = simulate_depth(z, K, 9, DepthModel{}, dim, own);
+  auto holes = [&](const cv::Mat& depth, cv::Rect r) { return 1.0 - cv::countNonZero(depth(r)) / double(r.area()); };
+  CHECK(holes(d, cv::Rect(20, 20, 160, 440)) > 0.3);    // black under the sensor's light
+  CHECK(holes(d, cv::Rect(240, 20, 160, 440)) < 0.01);  // grey: dim daylight drops nothing
+  CHECK(holes(d, cv::Rect(460, 20, 160, 440)) > 0.5);   // the daylight's glint
+  // Without the sensor's render the daylight decides, as before.
+  CHECK(holes(simulate_depth(z, K, 9, DepthModel{}, dim), cv::Rect(240, 20, 160, 440)) > 0.3);
+}
+
+TEST_CASE("dark holes under the sensor's own light: the same tree at dusk has as many holes as in sunlight") {
+  SynthParams p;
+  p.fruit = "apple";
+  p.lighting = "sunny";
+  p.seed = 1187;
+  p.dark_holes = "sensor";
+  SceneModel m = build_model(p, 0, 0.3);
+  REQUIRE(m.dark_holes_own_light);
+  REQUIRE(model_from_json(model_to_json(m)).dark_holes_own_light);  // the push simulator re-renders it so
+  auto holes = [](const Scene& s) { return 1.0 - cv::countNonZero(s.depth_raw) / double(s.depth_raw.total()); };
+  const Scene sunny = render_scene(m, "sunny");
+  m.lighting = "dusk_dim";  // the same geometry in the last light after sunset
+  const Scene dusk = render_scene(m, "dusk");
+  CHECK(cv::mean(dusk.bgr)[1] < 0.8 * cv::mean(sunny.bgr)[1]);
+  CHECK(holes(dusk) == Approx(holes(sunny)).margin(0.01));
+  // With the daylight's (the default, as the committed scenes were made),
+  // the dusk frame's dark surfaces drop readings.
+  m.dark_holes_own_light = false;
+  CHECK(holes(render_scene(m, "dusk")) > holes(sunny) + 0.02);
+  SynthParams bad = p;
+  bad.dark_holes = "moonlight";
+  CHECK_THROWS_AS(validate_params(bad), std::invalid_argument);
+}
+
 TEST_CASE("exposure in stops and a colour cast change the colour image as asked") {
   const LightingPreset L = lighting_preset("overcast");
   const cv::Mat grey(120, 160, CV_8UC3, cv::Scalar(60, 60, 60));
@@ -157,9 +197,11 @@ TEST_CASE("seeds file: optional keys, and one-line errors naming the file and th
   std::filesystem::create_directories(dir);
   const std::string good = dir + "/good.txt", bad = dir + "/bad.txt", badval = dir + "/badval.txt";
   std::ofstream(good) << "# comment\na apple dusk_dim mid 5 variety=green cluster=3 decoys=1 ev=-0.5 cast=1.1,1,0.9\n"
-                         "b lemon sunny low 6 camera=azure_kinect\n";
+                         "b lemon sunny low 6 camera=azure_kinect holes=sensor\n";
   std::ofstream(bad) << "a apple sunny mid 5 colour=green\n";
   std::ofstream(badval) << "a apple sunny mid 5 cast=1,2\n";
+  const std::string badholes = dir + "/badholes.txt";
+  std::ofstream(badholes) << "a apple sunny mid 5 holes=moonlight\n";
   const auto jobs = read_seeds_file(good);
   REQUIRE(jobs.size() == 2);
   CHECK(jobs[0].p.variety == "green");
@@ -169,6 +211,8 @@ TEST_CASE("seeds file: optional keys, and one-line errors naming the file and th
   CHECK(jobs[0].p.cast.x() == Approx(1.1));
   CHECK(jobs[1].p.camera.width == 1920);
   CHECK(jobs[1].p.sensor == "azure_kinect");
+  CHECK(jobs[0].p.dark_holes == "daylight");
+  CHECK(jobs[1].p.dark_holes == "sensor");
   try {
     read_seeds_file(bad);
     FAIL("no error");
@@ -178,6 +222,7 @@ TEST_CASE("seeds file: optional keys, and one-line errors naming the file and th
     CHECK(std::string(e.what()).find("colour") != std::string::npos);
   }
   CHECK_THROWS_AS(read_seeds_file(badval), InputError);
+  CHECK_THROWS_AS(read_seeds_file(badholes), InputError);
   CHECK_THROWS_AS(read_seeds_file(dir + "/missing.txt"), InputError);
   std::filesystem::remove_all(dir);
 }
