@@ -9,6 +9,7 @@ printf 'a apple sunny mid 5 colour=green\n' > "$T/badkey.txt"
 printf 'a apple sunny mid 5 cluster=9\n' > "$T/badcluster.txt"
 printf 'a apple sunny mid 5 variety=unripe\n' > "$T/badvariety.txt"
 printf 'a apple sunny mid 5 mixed=2\n' > "$T/badmixed.txt"
+printf 'a apple sunny mid 5 holes=moonlight\n' > "$T/badholes.txt"
 check() {  # check NAME EXPECTED_WORD1 EXPECTED_WORD2 ARGS...
   local name="$1" w1="$2" w2="$3"; shift 3
   local out="$T/out_$name"
@@ -30,9 +31,11 @@ check variety "synth options" "unknown variety" --fruit apple --variety purple
 check exposure "synth options" "exposure" --exposure 7
 check fattening "synth options" "fattening" --depth-fattening 12
 check mixed "synth options" "mixed-pixel" --depth-mixed 1.5
+check dark_holes "synth options" "unknown dark holes 'moonlight'" --dark-holes moonlight
 check seeds_key badkey.txt "unknown key 'colour'" --seeds "$T/badkey.txt"
 check seeds_cluster badcluster.txt "cluster must be 1-5" --seeds "$T/badcluster.txt"
 check seeds_variety badvariety.txt "unknown variety" --seeds "$T/badvariety.txt"
 check seeds_mixed badmixed.txt "mixed-pixel share must be 0-1" --seeds "$T/badmixed.txt"
+check seeds_holes badholes.txt "bad value 'moonlight' for holes" --seeds "$T/badholes.txt"
 check seeds_missing missing.txt "cannot open" --seeds "$T/missing.txt"
 exit $fail
