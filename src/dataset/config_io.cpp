@@ -62,6 +62,7 @@ template <class F> void visit(SurfaceGrowConfig& c, F&& f) {
   f("max_points", c.max_points); f("min_points", c.min_points); f("edge_radii", c.edge_radii);
   f("sliver_min_points", c.sliver_min_points);
   f("bridge_occluders", c.bridge_occluders); f("bridge_ray_tolerance", c.bridge_ray_tolerance);
+  f("same_fruit_joins", c.same_fruit_joins);
 }
 template <class F> void visit(AppendageConfig& c, F&& f) {
   f("disc_diameters", c.disc_diameters); f("min_kept_share", c.min_kept_share);

@@ -91,6 +91,12 @@ struct SurfaceGrowConfig {
   // surface holds almost any depth there).
   bool bridge_occluders = true;
   double bridge_ray_tolerance = 1;  // that tolerance, in the surface's (tolerance_radii or the noise)
+  // Other candidates' pixels never join M, except those of a candidate that
+  // shares over half of the smaller of the two masks with M: the same fruit
+  // found twice (the depth sphere at a named pixel and the colour blob
+  // around it), whose pixels on M's sphere are M's. false: every other
+  // candidate's pixels stay out.
+  bool same_fruit_joins = true;
 };
 
 // Thin appendages of the visible fruit (fruit_appendages.hpp): an opening

@@ -88,6 +88,15 @@ double surface_tolerance(const SurfaceGrowConfig& cfg, const Sphere& s, double z
   return std::max(cfg.tolerance_radii * s.r, cfg.noise_sigmas * cfg.noise_per_m2 * z * z);
 }
 
+// Whether candidate o shares over half of the smaller of the two masks with
+// blob b: the same fruit, found by two searches.
+bool same_fruit(const FruitBlob& o, const FruitBlob& b) {
+  const cv::Rect both = o.bbox & b.bbox;
+  if (both.area() == 0) return false;
+  const auto area = [](const FruitBlob& x) { return x.area_px > 0 ? x.area_px : cv::countNonZero(x.mask); };
+  return 2 * cv::countNonZero(o.mask(both) & b.mask(both)) > std::min(area(o), area(b));
+}
+
 // The pixels of `pieces` (work-sized) whose reading lies where their ray
 // meets the sphere's camera-side surface, within the tolerance along the
 // ray. Near the rim the surface runs along the ray, and a distance to the
@@ -167,7 +176,8 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
   const cv::Rect work = box | blob.bbox;
   cv::Mat taken = cv::Mat::zeros(work.size(), CV_8UC1);  // other fruit never join
   for (const FruitBlob& o : others)
-    if (o.mask.size() == blob.mask.size() && o.mask.data != blob.mask.data) taken |= o.mask(work);
+    if (o.mask.size() == blob.mask.size() && o.mask.data != blob.mask.data && !(cfg.same_fruit_joins && same_fruit(o, blob)))
+      taken |= o.mask(work);
   cv::Mat grown = blob.mask.clone();
   for (int v = box.y; v < box.y + box.height; ++v) {
     const float* z = depth_m.ptr<float>(v);

@@ -4,7 +4,8 @@
 // the band joins M. A leaf in front of the apple and a touching neighbour
 // do not; nor does anything when the key is off. A branch across the apple
 // parts its surface: the piece beyond joins through the branch (step 4 of
-// that section), and nothing behind the apple does.
+// that section), and nothing behind the apple does. The same fruit found
+// by two searches does not keep the grown mask from its own pixels.
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -101,6 +102,44 @@ TEST_CASE("a leaf in front of the apple and a touching neighbour do not join its
   CHECK(cv::countNonZero(grown.mask & (r.ids == 1)) == 0);
   CHECK(cv::countNonZero(grown.mask & (r.ids == 2)) == 0);
   CHECK(grown.area_px == cv::countNonZero(grown.mask));
+}
+
+TEST_CASE("the same fruit found twice does not keep its own pixels out; a touching neighbour stays out", "[fruit][grow]") {
+  const Intrinsics K = centred_camera(640, 480, 615);
+  RayScene s;
+  s.K = K;
+  s.background_z = 1.5;
+  const double z = 0.7;
+  const Eigen::Vector3d c = backproject(K, 320, 240, z);
+  s.ellipsoids.push_back({c, {0.037, 0.037, 0.037}, kRed});
+  s.ellipsoids.push_back({c + Eigen::Vector3d(0.074, 0.0, 0.0), {0.037, 0.037, 0.037}, kRed});  // touching
+  const Rendered r = render(s);
+  auto blob_of = [](const cv::Mat& mask, double depth_m) {
+    FruitBlob b;
+    b.type = FruitType::Apple;
+    b.mask = mask.clone();
+    b.bbox = cv::boundingRect(b.mask);
+    b.area_px = cv::countNonZero(b.mask);
+    b.depth_median_m = depth_m;
+    return b;
+  };
+  // The depth sphere's mask at a named pixel: the apple's central disc. The
+  // colour blob of the same apple: its upper two thirds, over the disc.
+  cv::Mat disc = cv::Mat::zeros(r.ids.size(), CV_8UC1);
+  const double r_px = 0.037 * K.fx / z;
+  cv::circle(disc, cv::Point(320, 240), static_cast<int>(0.45 * r_px), cv::Scalar(255), cv::FILLED);
+  const FruitBlob sphere = blob_of(disc & (r.ids == 0), z - 0.035);
+  cv::Mat upper = r.ids == 0;
+  upper(cv::Rect(0, static_cast<int>(240 + 0.5 * r_px), 640, 480 - static_cast<int>(240 + 0.5 * r_px))).setTo(0);
+  const std::vector<FruitBlob> others{blob_of(upper, z - 0.03), blob_of(r.ids == 1, z - 0.03)};
+  PipelineConfig cfg;
+  const int apple = cv::countNonZero(r.ids == 0);
+  const FruitBlob on = grow_on_surface(sphere, r.frame.depth_m, K, cfg.fruit, others, cfg.fruit.surface_grow);
+  CHECK(cv::countNonZero(on.mask & (r.ids == 0)) >= 0.95 * apple);
+  CHECK(cv::countNonZero(on.mask & (r.ids == 1)) == 0);
+  cfg.fruit.surface_grow.same_fruit_joins = false;
+  const FruitBlob off = grow_on_surface(sphere, r.frame.depth_m, K, cfg.fruit, others, cfg.fruit.surface_grow);
+  CHECK(cv::countNonZero(off.mask & (r.ids == 0)) < 0.7 * apple);  // the colour blob's pixels stayed out
 }
 
 TEST_CASE("without depth, or with the key off, the mask stays as found", "[fruit][grow]") {
