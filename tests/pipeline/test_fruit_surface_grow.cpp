@@ -42,6 +42,21 @@ Rendered bicolour_apple(const Intrinsics& K, double z, std::mt19937& rng) {
   return r;
 }
 
+// A 74 mm red apple at the image centre, z metres away, 1.5 m before the
+// background (ellipsoid 0).
+RayScene apple_at_centre(const Intrinsics& K, double z) {
+  RayScene s;
+  s.K = K;
+  s.background_z = 1.5;
+  s.ellipsoids.push_back({backproject(K, 0.5 * K.width, 0.5 * K.height, z), {0.037, 0.037, 0.037}, kRed});
+  return s;
+}
+
+// Its touching neighbour on the right, as large.
+void add_touching_neighbour(RayScene& s) {
+  s.ellipsoids.push_back({s.ellipsoids[0].c + Eigen::Vector3d(0.074, 0.0, 0.0), {0.037, 0.037, 0.037}, kRed});
+}
+
 double visible_recall(const PipelineResult& res, const Rendered& r, int id) {
   const cv::Mat truth = r.ids == id;
   return double(cv::countNonZero(res.fruit->mask_visible & truth)) / cv::countNonZero(truth);
@@ -72,14 +87,11 @@ TEST_CASE("a bicolour apple's yellow band joins its visible mask through the dep
 
 TEST_CASE("a leaf in front of the apple and a touching neighbour do not join its mask", "[fruit][grow]") {
   const Intrinsics K = centred_camera(640, 480, 615);
-  RayScene s;
-  s.K = K;
-  s.background_z = 1.5;
   const double z = 0.7;
-  const Eigen::Vector3d c = backproject(K, 320, 240, z);
-  s.ellipsoids.push_back({c, {0.037, 0.037, 0.037}, kRed});
+  RayScene s = apple_at_centre(K, z);
+  const Eigen::Vector3d c = s.ellipsoids[0].c;
   s.ellipsoids.push_back({c + Eigen::Vector3d(0.0, 0.03, -0.045), {0.03, 0.02, 0.003}, kLeaf});  // 1 cm in front of the surface
-  s.ellipsoids.push_back({c + Eigen::Vector3d(0.074, 0.0, 0.0), {0.037, 0.037, 0.037}, kRed});  // touching
+  add_touching_neighbour(s);
   const Rendered r = render(s);
   PipelineConfig cfg;
   FruitBlob blob;
@@ -106,13 +118,9 @@ TEST_CASE("a leaf in front of the apple and a touching neighbour do not join its
 
 TEST_CASE("the same fruit found twice does not keep its own pixels out; a touching neighbour stays out", "[fruit][grow]") {
   const Intrinsics K = centred_camera(640, 480, 615);
-  RayScene s;
-  s.K = K;
-  s.background_z = 1.5;
   const double z = 0.7;
-  const Eigen::Vector3d c = backproject(K, 320, 240, z);
-  s.ellipsoids.push_back({c, {0.037, 0.037, 0.037}, kRed});
-  s.ellipsoids.push_back({c + Eigen::Vector3d(0.074, 0.0, 0.0), {0.037, 0.037, 0.037}, kRed});  // touching
+  RayScene s = apple_at_centre(K, z);
+  add_touching_neighbour(s);
   const Rendered r = render(s);
   auto blob_of = [](const cv::Mat& mask, double depth_m) {
     FruitBlob b;
