@@ -175,9 +175,10 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
   // Work inside the box and M's own box only.
   const cv::Rect work = box | blob.bbox;
   cv::Mat taken = cv::Mat::zeros(work.size(), CV_8UC1);  // other fruit never join
-  for (const FruitBlob& o : others)
-    if (o.mask.size() == blob.mask.size() && o.mask.data != blob.mask.data && !(cfg.same_fruit_joins && same_fruit(o, blob)))
-      taken |= o.mask(work);
+  for (const FruitBlob& o : others) {
+    const bool other = o.mask.size() == blob.mask.size() && o.mask.data != blob.mask.data;
+    if (other && !(cfg.same_fruit_joins && same_fruit(o, blob))) taken |= o.mask(work);
+  }
   cv::Mat grown = blob.mask.clone();
   for (int v = box.y; v < box.y + box.height; ++v) {
     const float* z = depth_m.ptr<float>(v);

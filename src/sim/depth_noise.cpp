@@ -57,8 +57,9 @@ cv::Mat luminance(const cv::Mat& bgr) {
 // smooth random field at 1/3 resolution below the local drop probability.
 cv::Mat surface_holes(const cv::Mat& lit_bgr, const cv::Mat& sensor_bgr, const DepthModel& dm, cv::RNG& rng) {
   const int H = lit_bgr.rows, W = lit_bgr.cols;
-  const cv::Mat lum = luminance(sensor_bgr);
-  cv::Mat glint = luminance(lit_bgr) > dm.glint_level;
+  const cv::Mat lit_lum = luminance(lit_bgr);
+  const cv::Mat lum = sensor_bgr.data == lit_bgr.data ? lit_lum : luminance(sensor_bgr);
+  cv::Mat glint = lit_lum > dm.glint_level;
   cv::dilate(glint, glint, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
   cv::Mat coarse((H + 2) / 3 + 1, (W + 2) / 3 + 1, CV_32F), field;
   rng.fill(coarse, cv::RNG::UNIFORM, 0.0, 1.0);

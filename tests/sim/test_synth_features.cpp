@@ -1,7 +1,8 @@
 // The generator's orchard features: clusters of touching fruit, decoys that
 // are drawn but never annotated, fruit depth range, colour varieties, the
 // Azure-Kinect-like depth (field of view, ToF noise), sensor holes on dark
-// surfaces (under the sensor's own light) and glints, exposure and colour cast, and the seeds-file keys.
+// surfaces (under the sensor's own light) and glints, exposure and colour
+// cast, and the seeds-file keys.
 #include <catch2/catch.hpp>
 
 #include <cstdio>
