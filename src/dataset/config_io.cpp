@@ -191,6 +191,7 @@ template <class F> void visit(LineSupportConfig& c, F&& f) {
   f("offset_far_m", c.offset_far_m); f("margin_m", c.margin_m); f("margin_per_m2", c.margin_per_m2);
   f("on_line_m", c.on_line_m); f("min_share", c.min_share);
   f("side_window_m", c.side_window_m);
+  f("nearer_side_counts", c.nearer_side_counts);
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse);

@@ -652,6 +652,11 @@ struct LineSupportConfig {
   // behind the line. 0: the one pixel.
   double side_window_m = 0.005;
   double min_share = 0.2;
+  // A side nearer than the line by the margin is something in front beside
+  // the branch (a thicker branch it runs behind, a leaf over it), not the
+  // surface the line lies on, and counts as standing out like a side behind.
+  // false: only a side behind counts (a twig beside a nearer branch failed).
+  bool nearer_side_counts = true;
 };
 
 // The RANSAC line baseline beside Algorithm 1 (src/pcl_lines/, "lines":

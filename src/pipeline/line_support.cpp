@@ -31,18 +31,31 @@ float depth_around(const cv::Mat& depth_m, double u, double v, int half_px) {
   return zs[valid / 2];
 }
 
-// Both sides of image point uv, s_px along the unit normal n_img, lie behind
-// z_line by margin_m (or have no reading). Each side reads the median depth
-// over a small square (half_px): on a dim or dark surface the sensor drops
-// single readings, and a hole beside the line is not what lies behind it.
-bool both_sides_behind(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const Eigen::Vector2d& n_img, double s_px,
-                       int half_px, double z_line, double margin_m) {
+// Both sides of image point uv, s_px along the unit normal n_img, lie off
+// the surface the line is on: behind z_line by margin_m or without a
+// reading, or (nearer_counts) one of them in front of it by margin_m while
+// the other reads behind it (docs/method.md, "Lines that stand out"). Each
+// side reads the median depth over a small square (half_px): on a dim or
+// dark surface the sensor drops single readings, and a hole beside the line
+// is not what lies behind it.
+bool both_sides_off_surface(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const Eigen::Vector2d& n_img,
+                            double s_px, int half_px, double z_line, double margin_m, bool nearer_counts) {
+  int in_front = 0, behind = 0;
   for (const double sign : {1.0, -1.0}) {
     const Eigen::Vector2d q = uv + sign * s_px * n_img;
     const float z = depth_around(depth_m, q.x(), q.y(), half_px);
-    if (z > 0 && z <= z_line + margin_m) return false;
+    if (!(z > 0)) continue;
+    if (z > z_line + margin_m) {
+      ++behind;
+      continue;
+    }
+    if (!nearer_counts || z >= z_line - margin_m) return false;
+    ++in_front;
   }
-  return true;
+  // Something in front on one side: the other must read behind the line (a
+  // hole there is no evidence, and a surface seen between two nearer things
+  // is seen through a gap).
+  return in_front == 0 || (in_front == 1 && behind == 1);
 }
 
 }  // namespace
@@ -70,8 +83,8 @@ double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const
     const int side_half_px = static_cast<int>(std::lround(cfg.side_window_m * f_px / p_cam.z()));
     bool stands_out = false;
     for (const double offset_m : {cfg.offset_near_m, cfg.offset_far_m})
-      stands_out = stands_out || both_sides_behind(depth_m, uv, n_img, offset_m * f_px / p_cam.z(), side_half_px, z,
-                                                   margin_m);
+      stands_out = stands_out || both_sides_off_surface(depth_m, uv, n_img, offset_m * f_px / p_cam.z(),
+                                                        side_half_px, z, margin_m, cfg.nearer_side_counts);
     out += stands_out;
   }
   return told ? static_cast<double>(out) / told : -1;

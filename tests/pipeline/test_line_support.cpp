@@ -2,13 +2,15 @@
 // stand out") and the fruit kept out of the branch mask
 // (fruit_pixels_for_branches, "Fruit kept out of the branch mask"): a
 // branch in front of a wall is kept, a line lying on the wall, a trunk or
-// a leaf is dropped, a hidden line is not judged, on any camera; a thin
+// a leaf is dropped, a hidden line is not judged, on any camera; a twig
+// beside a nearer branch is kept only when its other side reads behind it; a thin
 // fruit-coloured blob along a branch is left to the branch mask, a round
 // one and the target are not.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -117,6 +119,43 @@ TEST_CASE("depth holes beside a line on a dim wall are not what lies behind it",
   CAPTURE(windowed, one_pixel);
   CHECK(windowed == Approx(0.0));
   CHECK(one_pixel > 0.1);  // about the chance that both sides of some offset are holes
+}
+
+// A twig (4 mm radius) at 1.0 m along y = 0 and a thicker branch (1.2 cm)
+// at 0.9 m beside it, covering both side offsets of the twig's check on one
+// side; behind them a wall at z_wall (0: no reading), and with a second
+// thick branch on the other side when both_sides.
+Rendered twig_beside_branch(const Intrinsics& K, double z_wall, bool both_sides) {
+  RayScene s;
+  s.K = K;
+  s.background_z = z_wall;
+  s.cylinders.push_back({{-0.15, 0.0, 1.0}, {0.15, 0.0, 1.0}, 0.004, {60, 80, 100}});
+  for (const double side : both_sides ? std::vector<double>{1.0, -1.0} : std::vector<double>{1.0})
+    s.cylinders.push_back({{-0.15, side * 0.0234, 0.9}, {0.15, side * 0.0234, 0.9}, 0.012, {60, 80, 100}});
+  return render(s);
+}
+
+TEST_CASE("a twig running behind a thicker branch stands out when the other side reads behind it",
+          "[line_support]") {
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const Segment3D twig{{-0.1, 0.0, 1.0}, {0.1, 0.0, 1.0}, false};
+  LineSupportConfig cfg;
+  const Rendered before_wall = twig_beside_branch(K, 1.6, false);
+  const double nearer_counts = line_stand_out_share(twig, before_wall.frame.depth_m, K, cfg);
+  cfg.nearer_side_counts = false;  // the former rule: both sides must read behind
+  const double behind_only = line_stand_out_share(twig, before_wall.frame.depth_m, K, cfg);
+  CAPTURE(nearer_counts, behind_only);
+  CHECK(nearer_counts > 0.9);
+  CHECK(behind_only < LineSupportConfig().min_share);
+  cfg.nearer_side_counts = true;
+  SECTION("a hole on the other side is no evidence") {
+    const Rendered before_sky = twig_beside_branch(K, 0.0, false);
+    CHECK(line_stand_out_share(twig, before_sky.frame.depth_m, K, cfg) < cfg.min_share);
+  }
+  SECTION("a surface seen between two nearer branches is seen through a gap") {
+    const Rendered between = twig_beside_branch(K, 1.6, true);
+    CHECK(line_stand_out_share(twig, between.frame.depth_m, K, cfg) < cfg.min_share);
+  }
 }
 
 TEST_CASE("line_support.enabled = false keeps every line", "[line_support]") {
