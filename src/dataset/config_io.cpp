@@ -87,6 +87,7 @@ template <class F> void visit(FruitSegmentationConfig& c, F&& f) {
   f("min_depth_m", c.min_depth_m); f("max_depth_m", c.max_depth_m);
   f("request_window_diameters", c.request_window_diameters);
   f("request_contained_first", c.request_contained_first); f("request_sphere_first", c.request_sphere_first);
+  f("request_strip_elongation", c.request_strip_elongation);
   f("pale_sat_floor_scale", c.pale_sat_floor_scale);
   f("split", c.split); f("shape", c.shape); f("request_sphere", c.request_sphere);
   f("surface_grow", c.surface_grow); f("appendages", c.appendages);

@@ -385,6 +385,15 @@ struct FruitSegmentationConfig {
   // With it, a fruit-sized sphere in the depth at the pixel (request_sphere)
   // also comes before a neighbour beside the pixel.
   bool request_sphere_first = true;
+  // A fruit that holds the named pixel but is a strip, its visible part at
+  // least this many times as long (its rotated box's long side) as it is
+  // wide (its largest inscribed disc), comes after the window's fruits and
+  // the sphere at the pixel, as a neighbour at distance 0: light-brown bark
+  // in the orange or lemon window on a branch across the named fruit's
+  // centre, where a fruit's own part, even a crescent, is at most about
+  // four times as long as wide (docs/method.md, "A fruit found at the named
+  // pixel"). 0: it comes first, as any fruit holding the pixel.
+  double request_strip_elongation = 5.0;
   // When the search finds no fruit (auto, after the depthless search) or
   // none at a named pixel, it runs once more with every profile's
   // saturation floor times this: a fruit against a bright sky, under

@@ -14,6 +14,7 @@
 #include "pipeline/branch_depth.hpp"
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/colour_constancy.hpp"
+#include "pipeline/components.hpp"
 #include "pipeline/ellipse_completion.hpp"
 #include "pipeline/fruit_appendages.hpp"
 #include "pipeline/fruit_at_pixel.hpp"
@@ -326,12 +327,28 @@ void weight_by_branches(std::vector<RankedCandidate>& ranked, const std::vector<
       c.score *= tc.branch_weight;
 }
 
-// Requested target: the candidate whose visible mask contains the pixel;
-// nullptr when none does.
-const FruitBlob* containing_target(const std::vector<FruitBlob>& candidates, const Eigen::Vector2d& px) {
+// Whether candidate c is a strip for a named pixel: its rotated box's long
+// side at least fruit.request_strip_elongation times its largest inscribed
+// disc's diameter (0: never).
+bool strip_at_request(const FruitBlob& c, const FruitSegmentationConfig& fruit) {
+  if (!(fruit.request_strip_elongation > 0) || c.bbox.empty()) return false;
+  std::vector<cv::Point> pts;
+  cv::findNonZero(c.mask(c.bbox), pts);
+  if (pts.empty()) return false;
+  const cv::Size2f box = cv::minAreaRect(pts).size;
+  const double width_px = std::max(1.0, 2 * largest_inscribed_disc(c.mask(c.bbox)).radius_px);
+  return std::max(box.width, box.height) >= fruit.request_strip_elongation * width_px;
+}
+
+// Requested target: the candidate whose visible mask contains the pixel,
+// not a strip (strip_at_request; a strip is a neighbour at distance 0 in
+// nearest_target); nullptr when none does.
+const FruitBlob* containing_target(const std::vector<FruitBlob>& candidates, const Eigen::Vector2d& px,
+                                   const FruitSegmentationConfig& fruit) {
   const cv::Point p(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
   for (const auto& c : candidates)
-    if (p.inside(cv::Rect(0, 0, c.mask.cols, c.mask.rows)) && c.mask.at<uchar>(p)) return &c;
+    if (p.inside(cv::Rect(0, 0, c.mask.cols, c.mask.rows)) && c.mask.at<uchar>(p) && !strip_at_request(c, fruit))
+      return &c;
   return nullptr;
 }
 
@@ -359,7 +376,7 @@ const FruitBlob* nearest_target(const std::vector<FruitBlob>& candidates, const 
 
 const FruitBlob* requested_target(const std::vector<FruitBlob>& candidates, const Eigen::Vector2d& px,
                                   const Frame& f, const PipelineConfig& cfg) {
-  if (const FruitBlob* c = containing_target(candidates, px)) return c;
+  if (const FruitBlob* c = containing_target(candidates, px, cfg.fruit)) return c;
   double ratio = 1.0;
   return nearest_target(candidates, px, f, cfg, ratio);
 }
@@ -408,7 +425,7 @@ const FruitBlob* request_contained_first(std::vector<FruitBlob>& candidates, con
     candidates = std::move(near);
     return &candidates[i];
   };
-  if (const FruitBlob* b = containing_target(near, px)) return from_window(b);
+  if (const FruitBlob* b = containing_target(near, px, cfg.fruit)) return from_window(b);
   if (cfg.fruit.request_sphere_first)
     if (const FruitBlob* b = sphere_at_request(candidates, hsv, f, cfg, type)) return b;
   // Neither search holds the pixel: the nearest fruit of either (a tie goes
@@ -617,7 +634,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
   if (cfg.target_px) {
     // A fruit of the window search that holds the pixel comes before a
     // neighbour of the frame search beside it (fruit.request_contained_first).
-    blob = cfg.fruit.request_contained_first ? containing_target(candidates, *cfg.target_px)
+    blob = cfg.fruit.request_contained_first ? containing_target(candidates, *cfg.target_px, cfg.fruit)
                                              : requested_target(candidates, *cfg.target_px, f, cfg);
   } else if (candidates.size() == 1) {
     blob = &candidates.front();
