@@ -103,10 +103,13 @@ struct Checker {
     for (int i = 0; i <= steps; ++i) {
       const Eigen::Vector3d c = p + (q - p) * (double(i) / steps);
       const Eigen::Vector2d uv = project_px(s.camera, c);
+      // A radius beyond the image's extent covers all of it (and an absurd
+      // radius_m in the file must not overflow the pixel count).
       const double r_px = s.camera.fx * b.radius_m / c.z() + 2.0;
-      if (std::abs(uv.x()) > 1e5 || std::abs(uv.y()) > 1e5) continue;
+      if (!std::isfinite(r_px) || std::abs(uv.x()) > 1e5 || std::abs(uv.y()) > 1e5) continue;
+      const double extent_px = double(band.cols) + band.rows;
       cv::circle(band, cv::Point(int(std::lround(uv.x())), int(std::lround(uv.y()))),
-                 std::max(1, int(std::ceil(r_px))), 255, cv::FILLED);
+                 int(std::ceil(std::clamp(r_px, 1.0, extent_px))), 255, cv::FILLED);
     }
     if (cv::countNonZero(band & target_full) == 0)
       add(json_path, who + "its projection does not reach the target's mask_full");
