@@ -100,14 +100,14 @@ struct Checker {
     if (q.z() < zmin) q = q + (p - q) * ((zmin - q.z()) / (p.z() - q.z()));
     cv::Mat band = cv::Mat::zeros(target_full.size(), CV_8UC1);
     const int steps = 64;
+    // A radius beyond the image's extent covers all of it (and an absurd
+    // radius_m in the file must not overflow the pixel count).
+    const double extent_px = double(band.cols) + band.rows;
     for (int i = 0; i <= steps; ++i) {
       const Eigen::Vector3d c = p + (q - p) * (double(i) / steps);
       const Eigen::Vector2d uv = project_px(s.camera, c);
-      // A radius beyond the image's extent covers all of it (and an absurd
-      // radius_m in the file must not overflow the pixel count).
       const double r_px = s.camera.fx * b.radius_m / c.z() + 2.0;
       if (!std::isfinite(r_px) || std::abs(uv.x()) > 1e5 || std::abs(uv.y()) > 1e5) continue;
-      const double extent_px = double(band.cols) + band.rows;
       cv::circle(band, cv::Point(int(std::lround(uv.x())), int(std::lround(uv.y()))),
                  int(std::ceil(std::clamp(r_px, 1.0, extent_px))), 255, cv::FILLED);
     }
