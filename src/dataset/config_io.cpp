@@ -193,6 +193,9 @@ template <class F> void visit(LineSupportConfig& c, F&& f) {
   f("on_line_m", c.on_line_m); f("min_share", c.min_share);
   f("side_window_m", c.side_window_m);
   f("nearer_side_counts", c.nearer_side_counts);
+  f("dropout_probes", c.dropout_probes);
+  f("dropout_probe_step", c.dropout_probe_step);
+  f("dropout_min_readings", c.dropout_min_readings);
 }
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse);

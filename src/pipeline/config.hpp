@@ -666,6 +666,15 @@ struct LineSupportConfig {
   // surface the line lies on, and counts as standing out like a side behind.
   // false: only a side behind counts (a twig beside a nearer branch failed).
   bool nearer_side_counts = true;
+  // A side without a reading is probed further out along the normal, at
+  // 1 + k * dropout_probe_step times its offset (k = 1..dropout_probes); when
+  // at least dropout_min_readings probes read and all lie within the margin
+  // of the line's depth, the hole is a dropout on the surface the line lies
+  // on (a dark trunk at dusk), and the sample stands out only if the other
+  // side reads behind the line. 0 probes: a hole always counts as behind.
+  int dropout_probes = 6;
+  double dropout_probe_step = 0.5;
+  int dropout_min_readings = 3;
 };
 
 // The RANSAC line baseline beside Algorithm 1 (src/pcl_lines/, "lines":

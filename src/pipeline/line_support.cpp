@@ -31,27 +31,52 @@ float depth_around(const cv::Mat& depth_m, double u, double v, int half_px) {
   return zs[valid / 2];
 }
 
+// A side without a reading, probed further out along the normal (at
+// 1 + k * probe_step times its offset, k = 1..probes): a dropout on the
+// surface the line lies on (a dark trunk) when at least min_readings probes
+// read a depth and all of them lie within margin_m of z_line; not the sky,
+// a far surface behind a branch, or a leaf beside it with the sky beyond
+// (docs/method.md, "Lines that stand out").
+bool hole_on_line_surface(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const Eigen::Vector2d& side_px,
+                          int half_px, double z_line, double margin_m, const LineSupportConfig& cfg) {
+  int readings = 0;
+  for (int k = 1; k <= cfg.dropout_probes; ++k) {
+    const Eigen::Vector2d q = uv + (1.0 + k * cfg.dropout_probe_step) * side_px;
+    const float z = depth_around(depth_m, q.x(), q.y(), half_px);
+    if (!(z > 0)) continue;
+    if (std::abs(z - z_line) > margin_m) return false;
+    ++readings;
+  }
+  return readings >= std::max(1, cfg.dropout_min_readings);
+}
+
 // Both sides of image point uv, s_px along the unit normal n_img, lie off
 // the surface the line is on: behind z_line by margin_m or without a
 // reading, or (nearer_counts) one of them in front of it by margin_m while
 // the other reads behind it (docs/method.md, "Lines that stand out"). Each
 // side reads the median depth over a small square (half_px): on a dim or
 // dark surface the sensor drops single readings, and a hole beside the line
-// is not what lies behind it.
+// is not what lies behind it. A hole that is a dropout on the line's own
+// surface (hole_on_line_surface) fails unless the other side reads behind.
 bool both_sides_off_surface(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const Eigen::Vector2d& n_img,
-                            double s_px, int half_px, double z_line, double margin_m, bool nearer_counts) {
-  int in_front = 0, behind = 0;
+                            double s_px, int half_px, double z_line, double margin_m, const LineSupportConfig& cfg) {
+  int in_front = 0, behind = 0, dropouts = 0;
   for (const double sign : {1.0, -1.0}) {
-    const Eigen::Vector2d q = uv + sign * s_px * n_img;
+    const Eigen::Vector2d side_px = sign * s_px * n_img;
+    const Eigen::Vector2d q = uv + side_px;
     const float z = depth_around(depth_m, q.x(), q.y(), half_px);
-    if (!(z > 0)) continue;
+    if (!(z > 0)) {
+      dropouts += cfg.dropout_probes > 0 && hole_on_line_surface(depth_m, uv, side_px, half_px, z_line, margin_m, cfg);
+      continue;
+    }
     if (z > z_line + margin_m) {
       ++behind;
       continue;
     }
-    if (!nearer_counts || z >= z_line - margin_m) return false;
+    if (!cfg.nearer_side_counts || z >= z_line - margin_m) return false;
     ++in_front;
   }
+  if (dropouts > 0 && behind == 0) return false;
   // Something in front on one side: the other must read behind the line (a
   // hole there is no evidence, and a surface seen between two nearer things
   // is seen through a gap).
@@ -84,7 +109,7 @@ double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const
     bool stands_out = false;
     for (const double offset_m : {cfg.offset_near_m, cfg.offset_far_m})
       stands_out = stands_out || both_sides_off_surface(depth_m, uv, n_img, offset_m * f_px / p_cam.z(),
-                                                        side_half_px, z, margin_m, cfg.nearer_side_counts);
+                                                        side_half_px, z, margin_m, cfg);
     out += stands_out;
   }
   return told ? static_cast<double>(out) / told : -1;

@@ -3,7 +3,8 @@
 // (fruit_pixels_for_branches, "Fruit kept out of the branch mask"): a
 // branch in front of a wall is kept, a line lying on the wall, a trunk or
 // a leaf is dropped, a hidden line is not judged, on any camera; a twig
-// beside a nearer branch is kept only when its other side reads behind it; a thin
+// beside a nearer branch is kept only when its other side reads behind it; a
+// line between dropouts on a dark surface is dropped; a thin
 // fruit-coloured blob along a branch is left to the branch mask, a round
 // one and the target are not.
 #include <catch2/catch.hpp>
@@ -115,10 +116,53 @@ TEST_CASE("depth holes beside a line on a dim wall are not what lies behind it",
   LineSupportConfig cfg;
   const double windowed = line_stand_out_share(on_wall, wall, K, cfg);
   cfg.side_window_m = 0;  // one pixel per side
+  const double one_pixel_probed = line_stand_out_share(on_wall, wall, K, cfg);
+  cfg.dropout_probes = 0;  // and a hole always counts as behind
   const double one_pixel = line_stand_out_share(on_wall, wall, K, cfg);
-  CAPTURE(windowed, one_pixel);
+  CAPTURE(windowed, one_pixel_probed, one_pixel);
   CHECK(windowed == Approx(0.0));
   CHECK(one_pixel > 0.1);  // about the chance that both sides of some offset are holes
+  CHECK(one_pixel_probed < 0.02);  // the probes beyond the holes read the wall
+}
+
+// A depth image of the sky (no reading) with horizontal bands at depth z
+// where |y| (metric, at that depth) lies in [lo, hi] for each band.
+cv::Mat horizontal_bands(const Intrinsics& K, float z, const std::vector<std::pair<double, double>>& bands) {
+  cv::Mat depth(K.height, K.width, CV_32FC1, cv::Scalar(0.f));
+  for (int v = 0; v < depth.rows; ++v) {
+    const double y = (v - K.cy) * z / K.fy;
+    for (const auto& [lo, hi] : bands)
+      if (std::abs(y) >= lo && std::abs(y) <= hi) depth.row(v).setTo(z);
+  }
+  return depth;
+}
+
+TEST_CASE("a line on a dark surface between dropouts does not stand out; a branch against the sky does",
+          "[line_support]") {
+  // A dark trunk at 1.5 m whose sensor drops the readings from 1.2 to 3.8 cm
+  // on both sides of the line (both side offsets), the trunk's readings
+  // beyond: the holes are no gap behind the line.
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const cv::Mat trunk = horizontal_bands(K, 1.5f, {{0.0, 0.012}, {0.038, 1.0}});
+  const Segment3D on_trunk{{-0.1, 0.0, 1.5}, {0.1, 0.0, 1.5}, false};
+  LineSupportConfig cfg;
+  const double with_probes = line_stand_out_share(on_trunk, trunk, K, cfg);
+  cfg.dropout_probes = 0;  // the former rule: a hole always counts as behind
+  const double holes_far = line_stand_out_share(on_trunk, trunk, K, cfg);
+  CAPTURE(with_probes, holes_far);
+  CHECK(with_probes < LineSupportConfig().min_share);
+  CHECK(holes_far > 0.9);
+  SECTION("a branch with a leaf 2 cm wide at its depth beside it, the sky beyond, still stands out") {
+    const cv::Mat leafy = horizontal_bands(K, 1.0f, {{0.0, 0.01}, {0.025, 0.045}});
+    const Segment3D axis{{-0.1, 0.0, 1.0}, {0.1, 0.0, 1.0}, false};
+    CHECK(line_stand_out_share(axis, leafy, K, LineSupportConfig()) > 0.9);
+  }
+  SECTION("a branch in front of the same trunk, 50 cm behind it, stands out") {
+    cv::Mat before = trunk.clone();
+    horizontal_bands(K, 1.0f, {{0.0, 0.01}}).copyTo(before, horizontal_bands(K, 1.0f, {{0.0, 0.01}}) > 0);
+    const Segment3D axis{{-0.1, 0.0, 1.0}, {0.1, 0.0, 1.0}, false};
+    CHECK(line_stand_out_share(axis, before, K, LineSupportConfig()) > 0.9);
+  }
 }
 
 // A twig (4 mm radius) at 1.0 m along y = 0 and a thicker branch (1.2 cm)
