@@ -1,6 +1,7 @@
 // The method of the paper as a short script of stage calls (see pipeline.hpp).
 #include "pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -39,9 +40,13 @@ constexpr int kMaxRequestCandidates = 64;  // fruits searched for a requested ta
 class StageClock {
  public:
   explicit StageClock(PipelineResult& r) : r_(r), start_(now()), last_(start_) {}
+  // A stage timed twice (the completion, or the target choice, around the
+  // lines found during the choice) adds to its first entry.
   void lap(const char* stage) {
     const auto t = now();
-    r_.timings_ms.emplace_back(stage, ms(last_, t));
+    auto it = std::find_if(r_.timings_ms.begin(), r_.timings_ms.end(), [&](const auto& e) { return e.first == stage; });
+    if (it == r_.timings_ms.end()) r_.timings_ms.emplace_back(stage, ms(last_, t));
+    else it->second += ms(last_, t);
     last_ = t;
   }
   void finish() { r_.timings_ms.emplace_back("total", ms(start_, now())); }
@@ -646,8 +651,10 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     if (cfg.target.branch_weight != 1.0 && !cfg.target.occluded_first) {
       // The lines, found exactly as for the best-ranked fruit, may move the
       // choice to a fruit a branch hides (step 5).
+      clock.lap("target_choice");
       blob = refined_mask(blob);
       analysed = analyse_fruit(*blob, f, cfg, completion);
+      clock.lap("completion_view_gradient");
       if (analysed->occluded || cfg.always_detect_lines) {
         detect_lines(r, hsv, f, branch_exclusion(*blob, candidates, f, cfg),
                      analysed->center_m.z() + cfg.branch.max_depth_behind_fruit_m, cfg, clock);
