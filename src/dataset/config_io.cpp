@@ -161,6 +161,7 @@ template <class F> void visit(RansacLinesConfig& c, F&& f) {
 }
 template <class F> void visit(LineDecisionConfig& c, F&& f) {
   f("frustum_margin", c.frustum_margin); f("d_v_m", c.d_v_m); f("distance_weight", c.distance_weight);
+  f("front_radii", c.front_radii);
 }
 template <class F> void visit(PushConfig& c, F&& f) {
   f("tool_angle_rad", c.tool_angle_rad); f("robot_base_m", c.robot_base_m);

@@ -710,6 +710,11 @@ struct LineDecisionConfig {
   // gamma / (pi/2) + distance_weight * dist(l, V) / d_V, so that among lines
   // almost as perpendicular, one that crosses the frustum beats a near miss.
   double distance_weight = 3.0;  // measured: push plausibility 0.56 -> 0.73 on benchmarks/scenes
+  // Departure (0 = Algorithm 2's "in front of the fruit": nearer than its
+  // centre): a line's point nearest the frustum must be nearer than the
+  // centre by this many of the fruit's radii. Between the front surface and
+  // the centre a line near the frustum runs beside the fruit, not in front.
+  double front_radii = 0.5;
 };
 
 // Sec. VI-B: the push action.

@@ -53,6 +53,10 @@ int decide_push_line(std::vector<Segment3D>& lines, const ViewFrustum& V, const 
   int best = -1;
   double best_gap = 1e9;
   const double z_c = V.center_m.z();
+  // In front of the fruit: nearer than its centre (Algorithm 2), or, with
+  // front_radii, nearer than the centre by that many of the fruit's radii.
+  const double r_fruit = std::min(V.a_m, V.b_m) / std::max(cfg.frustum_margin, 1e-9);
+  const double z_front = z_c - cfg.front_radii * r_fruit;
   for (size_t i = 0; i < lines.size(); ++i) {
     Segment3D& s = lines[i];
     if (s.p0_m.z() <= 0 || s.p1_m.z() <= 0) {
@@ -60,7 +64,7 @@ int decide_push_line(std::vector<Segment3D>& lines, const ViewFrustum& V, const 
       continue;
     }
     const SegmentFrustumRelation rel = relate_segment(V, s.p0_m, s.p1_m);
-    s.near_view = rel.distance_m < cfg.d_v_m && rel.closest_m.z() < z_c;
+    s.near_view = rel.distance_m < cfg.d_v_m && rel.closest_m.z() < z_front;
     if (!s.near_view) continue;
     const double gap = perpendicularity_gap(s, o_f, K) / (M_PI / 2) +
                        cfg.distance_weight * rel.distance_m / std::max(cfg.d_v_m, 1e-9);

@@ -119,3 +119,24 @@ TEST_CASE("departures, reachable by config: crossing lines beat near misses; pus
   cfg.away_from_fruit = false;
   CHECK(push_image_direction(below, centre, {0, -1}, K, cfg).y() < -0.99);
 }
+
+TEST_CASE("a line beside the fruit at its depth is no occluder; a nearer one is", "[decision]") {
+  // The fruit: centre at 0.6 m, radius 4 cm, its front surface at 0.56 m.
+  Intrinsics K;
+  const ViewFrustum V = frustum_ahead();
+  const Eigen::Vector2d o_f(0, 1);
+  std::vector<Segment3D> lines;
+  // 0: horizontal, grazing the fruit's top at 0.59 m: between the front
+  // surface and the centre, so beside or inside the fruit, not in front.
+  lines.push_back({{-0.1, -0.035, 0.59}, {0.1, -0.035, 0.59}, false});
+  // 1: 25 degrees off horizontal, crossing the cone at 0.5 m, in front.
+  lines.push_back({{-0.1, 0.01 - 0.0466, 0.5}, {0.1, 0.01 + 0.0466, 0.5}, false});
+  const int best = decide_push_line(lines, V, o_f, K, LineDecisionConfig{});
+  CHECK(best == 1);
+  CHECK_FALSE(lines[0].near_view);
+  CHECK(lines[1].near_view);
+  LineDecisionConfig paper;
+  paper.front_radii = 0;  // Algorithm 2: nearer than the centre is in front
+  CHECK(decide_push_line(lines, V, o_f, K, paper) == 0);
+  CHECK(lines[0].near_view);
+}
