@@ -60,13 +60,14 @@ bool hole_on_line_surface(const cv::Mat& depth_m, const Eigen::Vector2d& uv, con
 // surface (hole_on_line_surface) fails unless the other side reads behind.
 bool both_sides_off_surface(const cv::Mat& depth_m, const Eigen::Vector2d& uv, const Eigen::Vector2d& n_img,
                             double s_px, int half_px, double z_line, double margin_m, const LineSupportConfig& cfg) {
-  int in_front = 0, behind = 0, dropouts = 0;
+  int in_front = 0, behind = 0, holes = 0;
+  Eigen::Vector2d hole_sides[2];
   for (const double sign : {1.0, -1.0}) {
     const Eigen::Vector2d side_px = sign * s_px * n_img;
     const Eigen::Vector2d q = uv + side_px;
     const float z = depth_around(depth_m, q.x(), q.y(), half_px);
     if (!(z > 0)) {
-      dropouts += cfg.dropout_probes > 0 && hole_on_line_surface(depth_m, uv, side_px, half_px, z_line, margin_m, cfg);
+      hole_sides[holes++] = side_px;
       continue;
     }
     if (z > z_line + margin_m) {
@@ -76,7 +77,11 @@ bool both_sides_off_surface(const cv::Mat& depth_m, const Eigen::Vector2d& uv, c
     if (!cfg.nearer_side_counts || z >= z_line - margin_m) return false;
     ++in_front;
   }
-  if (dropouts > 0 && behind == 0) return false;
+  // The holes are probed only when no side reads behind: a side behind
+  // carries the sample whatever the hole is.
+  if (behind == 0)
+    for (int h = 0; h < holes; ++h)
+      if (hole_on_line_surface(depth_m, uv, hole_sides[h], half_px, z_line, margin_m, cfg)) return false;
   // Something in front on one side: the other must read behind the line (a
   // hole there is no evidence, and a surface seen between two nearer things
   // is seen through a gap).

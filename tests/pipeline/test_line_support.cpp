@@ -159,7 +159,8 @@ TEST_CASE("a line on a dark surface between dropouts does not stand out; a branc
   }
   SECTION("a branch in front of the same trunk, 50 cm behind it, stands out") {
     cv::Mat before = trunk.clone();
-    horizontal_bands(K, 1.0f, {{0.0, 0.01}}).copyTo(before, horizontal_bands(K, 1.0f, {{0.0, 0.01}}) > 0);
+    const cv::Mat branch = horizontal_bands(K, 1.0f, {{0.0, 0.01}});
+    branch.copyTo(before, branch > 0);
     const Segment3D axis{{-0.1, 0.0, 1.0}, {0.1, 0.0, 1.0}, false};
     CHECK(line_stand_out_share(axis, before, K, LineSupportConfig()) > 0.9);
   }
