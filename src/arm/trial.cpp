@@ -77,7 +77,10 @@ TrialOutcome run_trial(ArmBackend& backend, const ArmModel& arm, const ArmConfig
   };
   observe("before", o.frame_before, o.result_before, o.pipeline_before, o.occlusion_before, o.visible_before);
   log.joint_state(q_now, JointVector::Zero(), now_s());
-  if (!o.result_before.push) return done("no_push");
+  if (!o.result_before.push) {
+    if (o.result_before.status == Status::NoBranch) o.reason = to_string(o.result_before.no_branch_reason);
+    return done("no_push");
+  }
 
   std::optional<FruitSphere> fruit;
   if (o.result_before.fruit)

@@ -151,6 +151,7 @@ void pipeline_step(Work& w, const BenchOptions& opt, const Estimator& est) {
     w.result = run_pipeline(*w.frame, scene_pipeline_config(opt, sc), *est.impl);
     w.ran = true;
     w.score.status = to_string(w.result.status);
+    if (w.result.status == Status::NoBranch) w.score.no_branch_reason = to_string(w.result.no_branch_reason);
   } catch (const std::exception& e) {
     w.result = PipelineResult{};
     w.score.status = "error";

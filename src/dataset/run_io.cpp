@@ -136,6 +136,7 @@ std::string result_to_json(const PipelineResult& r, const std::string& scene_id)
   j["scene"] = scene_id;
   j["status"] = to_string(r.status);
   j["target_source"] = to_string(r.target_source);  // extra key: who chose the target
+  if (r.status == Status::NoBranch) j["no_branch_reason"] = to_string(r.no_branch_reason);  // extra key: why no push
   if (r.fruit) {
     const FruitEstimate& f = *r.fruit;
     j["fruit"] = {{"type", to_string(f.type)},
@@ -201,6 +202,14 @@ PipelineResult read_result_dir(const std::string& dir, std::string* scene_id) {
     else if (st == "not_occluded") r.status = Status::NotOccluded;
     else if (st == "no_branch") r.status = Status::NoBranch;
     else throw InputError(path, "unknown status \"" + st + "\"");
+    if (j.contains("no_branch_reason")) {
+      const json& jr = j["no_branch_reason"];
+      bool known = false;
+      for (NoBranchReason nr : {NoBranchReason::None, NoBranchReason::NoLines, NoBranchReason::NoneInFront,
+                                NoBranchReason::OccluderWithoutDepth, NoBranchReason::FruitWithoutDepth})
+        if (jr.is_string() && jr.get<std::string>() == to_string(nr)) r.no_branch_reason = nr, known = true;
+      if (!known) throw InputError(path, "unknown no_branch_reason " + jr.dump());
+    }
     if (j.contains("fruit") && !j["fruit"].is_null()) {
       const json& jf = j["fruit"];
       FruitEstimate f;

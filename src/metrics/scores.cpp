@@ -200,6 +200,7 @@ json scene_to_json(const SceneScore& s) {
   j["lighting"] = s.lighting;
   j["visible_fraction"] = s.visible_fraction;
   j["status"] = s.status;
+  if (!s.no_branch_reason.empty()) j["no_branch_reason"] = s.no_branch_reason;
   j["completion_iou"] = s.completion_iou;
   j["hidden_iou"] = s.hidden_iou;
   j["target_hit"] = s.target_hit;
@@ -253,6 +254,7 @@ SceneScore scene_from_json(const json& j) {
   s.lighting = str("lighting");
   s.visible_fraction = num(j, "visible_fraction");
   s.status = str("status");
+  s.no_branch_reason = str("no_branch_reason");
   s.completion_iou = num(j, "completion_iou");
   s.hidden_iou = num(j, "hidden_iou");
   s.target_hit = flag(j, "target_hit");

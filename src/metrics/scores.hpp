@@ -36,6 +36,7 @@ struct SceneScore {
   std::string fruit, lighting;
   double visible_fraction = 0.0;
   std::string status;  // pipeline status, "error" when it threw, "" when it did not run
+  std::string no_branch_reason;  // with status no_branch: the result's no_branch_reason
   double completion_iou = 0.0, hidden_iou = 0.0;
   bool target_hit = false;
   std::optional<double> size_error;  // fraction; only with a target hit

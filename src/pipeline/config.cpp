@@ -16,4 +16,15 @@ const char* to_string(Status s) {
 
 const char* to_string(TargetSource s) { return s == TargetSource::Request ? "request" : "auto"; }
 
+const char* to_string(NoBranchReason r) {
+  switch (r) {
+    case NoBranchReason::None: return "none";
+    case NoBranchReason::NoLines: return "no_lines";
+    case NoBranchReason::NoneInFront: return "none_in_front";
+    case NoBranchReason::OccluderWithoutDepth: return "occluder_without_depth";
+    case NoBranchReason::FruitWithoutDepth: return "fruit_without_depth";
+  }
+  return "none";
+}
+
 }  // namespace pushview

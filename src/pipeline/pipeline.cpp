@@ -25,6 +25,7 @@
 #include "pipeline/hough3d.hpp"
 #include "pipeline/line_decision.hpp"
 #include "pipeline/line_support.hpp"
+#include "pipeline/no_branch_reason.hpp"
 #include "pipeline/push_action.hpp"
 #include "pipeline/roi.hpp"
 #include "pipeline/sphere_completion.hpp"
@@ -720,6 +721,7 @@ PipelineResult run_pipeline(const Frame& f, const PipelineConfig& cfg, const Com
     r.status = Status::NotOccluded;
   } else if (best < 0) {
     r.status = Status::NoBranch;
+    r.no_branch_reason = diagnose_no_branch(fruit, f.depth_m, r.lines);
   } else {
     const double d_push = push_distance(blob->mask, z_vis, f.K);
     const Segment3D& line = r.lines[static_cast<size_t>(best)];

@@ -21,6 +21,15 @@ const char* to_string(Status s);
 enum class TargetSource { Auto, Request };
 const char* to_string(TargetSource s);
 
+// Why an occluded fruit got no push (status no_branch; docs/format.md):
+// no 3D line at all, lines but none in front of the fruit near its view
+// (Algorithm 2), a hidden part that reads no depth where the visible part
+// does (the occluder is nearer than the sensor's range or too dark to read,
+// so no 3D line can be found on it), or neither part reading depth (the
+// fruit itself is nearer than that range or outside the depth's view).
+enum class NoBranchReason { None, NoLines, NoneInFront, OccluderWithoutDepth, FruitWithoutDepth };
+const char* to_string(NoBranchReason r);
+
 // The elliptical cone of Sec. VI-A: apex at the camera centre, axis towards
 // the fruit centre p_c, semi-axes a_m, b_m at distance |p_c| along
 // x_axis / y_axis (unit vectors orthogonal to the axis, in the camera frame).
@@ -68,6 +77,7 @@ struct PushAction {
 struct PipelineResult {
   Status status = Status::NoFruit;
   TargetSource target_source = TargetSource::Auto;
+  NoBranchReason no_branch_reason = NoBranchReason::None;  // set with status NoBranch only
   std::optional<FruitEstimate> fruit;
   std::vector<Segment2D> lines_2d;  // after similar-line removal
   std::vector<Segment3D> lines;     // every detected 3D segment

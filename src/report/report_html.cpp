@@ -138,7 +138,8 @@ std::string failure_reason(const SceneScore& s, double* badness) {
     bad += 1 - s.completion_iou;
   }
   if (s.plausibility.applies && !s.plausibility.plausible) {
-    why.push_back("implausible push: " + (s.plausibility.reason.empty() ? std::string("?") : s.plausibility.reason));
+    why.push_back("implausible push: " + (s.plausibility.reason.empty() ? std::string("?") : s.plausibility.reason) +
+                  (s.no_branch_reason.empty() ? "" : " (" + s.no_branch_reason + ")"));
     bad += 1;
   }
   if (s.lines.branches > 0 && s.lines.recalled * 2 < s.lines.branches) {
@@ -282,7 +283,8 @@ void write_report_html(std::ostream& o, const ReportInput& in, const std::vector
     o << "<div class=\"scene" << (s.error.empty() ? "" : " fail") << "\" id=\"s-" << escape(s.id) << "\">";
     if (im) o << img(im->overlay_jpg, "image/jpeg", s.id + " overlay") << img(im->view3d_jpg, "image/jpeg", s.id + " 3D");
     o << "<div class=\"info\"><b>" << escape(s.id) << "</b><br>" << escape(s.fruit) << ", " << escape(s.lighting)
-      << ", visible " << num(s.visible_fraction, 2) << "<br>status <b>" << escape(s.status) << "</b><br>";
+      << ", visible " << num(s.visible_fraction, 2) << "<br>status <b>" << escape(s.status) << "</b>"
+      << (s.no_branch_reason.empty() ? "" : " (" + escape(s.no_branch_reason) + ")") << "<br>";
     if (s.scored)
       o << "completion IoU " << num(s.completion_iou) << ", hidden IoU " << num(s.hidden_iou) << "<br>branches "
         << ratio(s.lines.recalled, s.lines.branches) << " recalled, lines " << ratio(s.lines.lines_matched, s.lines.lines)

@@ -85,3 +85,14 @@ TEST_CASE("the arm config reads its keys and rejects unknown or bad ones", "[arm
     CHECK(std::string(e.what()).find("arm.tool_lenght_m") != std::string::npos);
   }
 }
+
+TEST_CASE("a trial without a push logs why the pipeline found no branch", "[arm]") {
+  SimTrial t;
+  PipelineConfig pcfg;
+  pcfg.line_decision.front_radii = 100;  // no line can be in front of the fruit
+  const TrialOutcome o = run_trial(t.backend, t.arm, t.cfg, pcfg, t.ellipse, t.log, t.scene.id, false);
+  CHECK(o.status == "no_push");
+  CHECK(o.pipeline_before == "no_branch");
+  CHECK(o.reason == "none_in_front");
+  CHECK(o.execution.samples.empty());
+}

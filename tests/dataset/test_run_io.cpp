@@ -209,3 +209,28 @@ TEST_CASE("a result directory round-trips through result.json", "[run_io]") {
   CHECK(j["timings_ms"].contains("total"));
   CHECK(fs::exists(t.path / "est_full.png"));
 }
+
+TEST_CASE("no_branch_reason is written with status no_branch only, read back, and an unknown one is refused",
+          "[run_io]") {
+  PipelineResult r;
+  r.status = Status::NoBranch;
+  r.no_branch_reason = NoBranchReason::OccluderWithoutDepth;
+  TempDir t;
+  write_result_dir(r, "nb", t.path.string());
+  json j = json::parse(std::ifstream(t.path / "result.json"));
+  CHECK(j["no_branch_reason"] == "occluder_without_depth");
+  CHECK(read_result_dir(t.path.string(), nullptr).no_branch_reason == NoBranchReason::OccluderWithoutDepth);
+  for (NoBranchReason nr : {NoBranchReason::NoLines, NoBranchReason::NoneInFront, NoBranchReason::FruitWithoutDepth}) {
+    r.no_branch_reason = nr;
+    write_result_dir(r, "nb", t.path.string());
+    CHECK(read_result_dir(t.path.string(), nullptr).no_branch_reason == nr);
+  }
+  r.status = Status::NotOccluded;
+  write_result_dir(r, "nb", t.path.string());
+  CHECK_FALSE(json::parse(std::ifstream(t.path / "result.json")).contains("no_branch_reason"));
+  j["no_branch_reason"] = "sky";
+  write_text(t.path / "result.json", j.dump());
+  const std::string e = error_of([&] { read_result_dir(t.path.string(), nullptr); });
+  CHECK(e.find("result.json") != std::string::npos);
+  CHECK(e.find("no_branch_reason") != std::string::npos);
+}

@@ -168,3 +168,19 @@ TEST_CASE("a metrics.json row with mistyped fields reads as defaults", "[scores]
   CHECK(s.estimators[1].total_ms == 2.5);
   CHECK_NOTHROW(scene_from_json(nlohmann::json::array()));
 }
+
+TEST_CASE("a scene's no_branch_reason round-trips through metrics.json and names itself in the failure list",
+          "[scores]") {
+  SceneScore s = score("nb", 0.5, 0.8, 1, 1, "dusk");
+  s.status = "no_branch";
+  s.no_branch_reason = "occluder_without_depth";
+  s.plausibility.applies = true;
+  s.plausibility.plausible = false;
+  s.plausibility.reason = "status no_branch, no push";
+  const nlohmann::json j = scene_to_json(s);
+  CHECK(j["no_branch_reason"] == "occluder_without_depth");
+  CHECK(scene_from_json(j).no_branch_reason == "occluder_without_depth");
+  CHECK(failure_reason(s, nullptr).find("(occluder_without_depth)") != std::string::npos);
+  // Another status carries no reason, and writes none.
+  CHECK_FALSE(scene_to_json(score("ok", 0.5, 0.8, 1, 1, "dusk")).contains("no_branch_reason"));
+}
