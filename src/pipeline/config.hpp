@@ -732,7 +732,7 @@ struct PushConfig {
   bool away_from_fruit = true;
 };
 
-// The target among several candidates (pipeline.cpp, choose_target): the
+// The target among several candidates (target_choice.hpp, pipeline.cpp choose_auto_target): the
 // camera is pointed at the fruit of interest and the method is for occluded
 // fruit. Not in the paper (one fruit in view), see docs/method.md.
 struct TargetChoiceConfig {
@@ -807,7 +807,7 @@ struct PipelineConfig {
   // Set: the caller names the target (e.g. a detector's hit), in image
   // pixels: the fruit whose visible part contains it, or the nearest within
   // one expected fruit radius at that fruit's depth; none: status no_fruit.
-  // Unset: the target rule of pipeline.cpp (docs/method.md).
+  // Unset: the target rule of target_choice.hpp (docs/method.md).
   std::optional<Eigen::Vector2d> target_px;
   bool always_detect_lines = true;  // detect lines even when not occluded (for line recall)
 };

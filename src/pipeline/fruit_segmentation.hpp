@@ -6,7 +6,7 @@
 // only), pieces of one fruit that an occluder cut apart are merged (same
 // depth within merge_depth_m, together no larger than the profile's
 // diameter); blobs larger than a fruit or not compact are dropped. The
-// target among the candidates is chosen in pipeline.cpp (target_choice).
+// target among the candidates is chosen in target_choice.hpp.
 #pragma once
 
 #include <optional>
