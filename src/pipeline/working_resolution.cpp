@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/area_resize.hpp"
+
 namespace pushview {
 
 double working_scale(const Intrinsics& K, double work_focal_px) {
@@ -30,7 +32,10 @@ Frame frame_at_scale(const Frame& f, double scale) {
   const cv::Size size(std::max(1, static_cast<int>(std::lround(f.bgr.cols * scale))),
                       std::max(1, static_cast<int>(std::lround(f.bgr.rows * scale))));
   Frame out;
-  cv::resize(f.bgr, out.bgr, size, 0, 0, cv::INTER_AREA);
+  if (size.width <= f.bgr.cols && size.height <= f.bgr.rows)
+    out.bgr = area_downsample(f.bgr, size);  // INTER_AREA's means, three times as fast (area_resize.hpp)
+  else
+    cv::resize(f.bgr, out.bgr, size, 0, 0, cv::INTER_AREA);
   cv::resize(f.depth_m, out.depth_m, size, 0, 0, cv::INTER_NEAREST_EXACT);
   Intrinsics K = f.K;
   K.width = f.bgr.cols;  // the image's own size, whatever the camera record says
@@ -41,6 +46,8 @@ Frame frame_at_scale(const Frame& f, double scale) {
 
 cv::Mat mask_at_size(const cv::Mat& mask, cv::Size size) {
   if (mask.empty()) return mask;
+  if (mask.type() == CV_8UC1 && size.width <= mask.cols && size.height <= mask.rows)
+    return area_downsample(mask, size) > 0;
   cv::Mat out;
   cv::resize(mask, out, size, 0, 0, cv::INTER_AREA);
   return out > 0;
