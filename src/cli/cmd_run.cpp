@@ -78,16 +78,16 @@ void register_run(CLI::App& app) {
         result.status == Status::NoBranch ? std::string(" (") + to_string(result.no_branch_reason) + ")" : "";
     std::printf("%s: %s%s, %zu lines, %.1f ms -> %s/result.json\n", id.c_str(), to_string(result.status),
                 reason.c_str(), result.lines.size(), total, o->out.c_str());
-    if (result.no_branch_reason == NoBranchReason::OccluderWithoutDepth)
-      std::fprintf(stderr,
-                   "run: %s: most of the fruit's hidden part reads no depth (an occluder nearer than the sensor's "
-                   "range, or too dark): no 3D branch to push\n",
-                   id.c_str());
-    if (result.no_branch_reason == NoBranchReason::FruitWithoutDepth)
-      std::fprintf(stderr,
-                   "run: %s: neither the fruit nor what hides it reads depth (nearer than the sensor's range, or "
-                   "outside its depth view): no 3D branch to push\n",
-                   id.c_str());
+    const NoBranchReason why = result.no_branch_reason;
+    const char* no_depth =
+        why == NoBranchReason::OccluderWithoutDepth
+            ? "most of the fruit's hidden part reads no depth (an occluder nearer than the sensor's range, or too "
+              "dark)"
+        : why == NoBranchReason::FruitWithoutDepth
+            ? "neither the fruit nor what hides it reads depth (nearer than the sensor's range, or outside its "
+              "depth view)"
+            : nullptr;
+    if (no_depth) std::fprintf(stderr, "run: %s: %s: no 3D branch to push\n", id.c_str(), no_depth);
   });
 }
 

@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include <opencv2/imgproc.hpp>
+
 namespace pushview {
 
 NoBranchReason diagnose_no_branch(const FruitEstimate& fruit, const cv::Mat& depth_m,
@@ -13,11 +15,13 @@ NoBranchReason diagnose_no_branch(const FruitEstimate& fruit, const cv::Mat& dep
       vis.type() != CV_8UC1 || full.type() != CV_8UC1)
     throw std::invalid_argument("diagnose_no_branch: masks must be CV_8UC1 of the depth's size");
   long hidden = 0, hidden_unread = 0, visible = 0, visible_read = 0;
-  for (int r = 0; r < depth_m.rows; ++r) {
+  // Only the fruit's box holds pixels of either mask.
+  const cv::Rect box = cv::boundingRect(full) | cv::boundingRect(vis);
+  for (int r = box.y; r < box.y + box.height; ++r) {
     const float* z = depth_m.ptr<float>(r);
     const uchar* v = vis.ptr<uchar>(r);
     const uchar* f = full.ptr<uchar>(r);
-    for (int c = 0; c < depth_m.cols; ++c) {
+    for (int c = box.x; c < box.x + box.width; ++c) {
       const bool read = z[c] > 0;  // a hole is 0; NaN reads as none too
       if (v[c]) ++visible, visible_read += read;
       else if (f[c]) ++hidden, hidden_unread += !read;
