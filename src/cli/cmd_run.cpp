@@ -35,6 +35,18 @@ Eigen::Vector2d parse_target_px(const std::string& text) {
   return {u, v};
 }
 
+// A named pixel must lie in the frame: a pixel of another image's
+// coordinates (a detection on a differently sized colour stream) would
+// otherwise end as a silent no_fruit. `origin` is the option or the config
+// file that named it.
+void check_target_in_frame(const Eigen::Vector2d& px, const Frame& frame, const std::string& origin) {
+  if (px.x() < frame.bgr.cols && px.y() < frame.bgr.rows) return;
+  char msg[160];
+  std::snprintf(msg, sizeof msg, "target pixel %g,%g lies outside the %dx%d image", px.x(), px.y(), frame.bgr.cols,
+                frame.bgr.rows);
+  throw InputError(origin, msg);
+}
+
 }  // namespace
 
 void register_run(CLI::App& app) {
@@ -64,6 +76,8 @@ void register_run(CLI::App& app) {
     }
     if (!o->target_px.empty()) cfg.pipeline.target_px = parse_target_px(o->target_px);
     const Frame frame = o->scene.empty() ? load_raw_frame(o->rgb, o->depth, o->camera) : load_scene_frame(o->scene);
+    if (cfg.pipeline.target_px)
+      check_target_in_frame(*cfg.pipeline.target_px, frame, o->target_px.empty() ? o->config : "--target-px");
     cfg = with_line_estimator(cfg);
     const auto estimator = make_estimator(cfg);
     const PipelineResult result = run_pipeline(frame, cfg.pipeline, *estimator);

@@ -72,4 +72,25 @@ rc=$?
 if [ "$rc" -ne 2 ] || ! grep -q "tp.json" "$T/err" || ! grep -q "target_px" "$T/err"; then
   echo "FAIL config target_px: exit $rc:"; cat "$T/err"; fail=1
 else echo "ok   config target_px: $(cat "$T/err")"; fi
+# A pixel outside the 64x48 frame is refused too (a detection in another
+# image's coordinates), not run to a silent no_fruit; the message names the
+# option or the config file that gave it.
+mk good "$ok_json"
+printf '{"target_px": [5, 48]}' > "$T/tp_out.json"
+for how in "--target-px 64,5" "--config $T/tp_out.json"; do
+  # shellcheck disable=SC2086
+  "$PV" run --scene "$T/good" --out "$T/out_tpo" $how 2>"$T/err" >/dev/null
+  rc=$?
+  origin=${how%% *}; [ "$origin" = "--config" ] && origin=tp_out.json
+  if [ "$rc" -ne 2 ] || [ "$(wc -l < "$T/err")" -ne 1 ] || ! grep -q -- "$origin" "$T/err" \
+     || ! grep -q "outside the 64x48 image" "$T/err" || [ -e "$T/out_tpo/result.json" ]; then
+    echo "FAIL target pixel outside the image ($how): exit $rc:"; cat "$T/err"; fail=1
+  else echo "ok   target pixel outside the image ($how): $(cat "$T/err")"; fi
+done
+# Inside the frame (the last pixel) it runs.
+"$PV" run --scene "$T/good" --out "$T/out_tpi" --target-px 63,47 >/dev/null 2>"$T/err"
+rc=$?
+if [ "$rc" -ne 0 ] || [ ! -e "$T/out_tpi/result.json" ]; then
+  echo "FAIL target pixel 63,47 in the frame: exit $rc:"; cat "$T/err"; fail=1
+else echo "ok   target pixel 63,47 in the frame runs"; fi
 exit $fail
