@@ -30,10 +30,15 @@ cv::Mat depth_ridges(const cv::Mat& depth_raw_m, const Intrinsics& K, double max
   const int rows = depth_m.rows, cols = depth_m.cols;
   // A side is "behind" when deeper by the margin, or (holes_are_far) without
   // a reading; a side outside the image is unknown and fails.
+  const bool holes_far = cfg.holes_are_far;
+  const float* z0 = depth_m.ptr<float>(0);
+  const size_t stride = depth_m.step1();
   auto behind = [&](int r, int c, float z, float margin) {
-    if (r < 0 || c < 0 || r >= rows || c >= cols) return false;
-    const float zs = depth_m.ptr<float>(r)[c];
-    return zs <= 0 ? cfg.holes_are_far : zs > z + margin;
+    // One unsigned compare per axis: a negative index wraps past the size.
+    if (static_cast<unsigned>(r) >= static_cast<unsigned>(rows) || static_cast<unsigned>(c) >= static_cast<unsigned>(cols))
+      return false;
+    const float zs = z0[static_cast<size_t>(r) * stride + static_cast<size_t>(c)];
+    return zs <= 0 ? holes_far : zs > z + margin;
   };
   for (int r = 0; r < rows; ++r) {
     const float* z = depth_m.ptr<float>(r);
