@@ -42,7 +42,7 @@ add_test(NAME "cli: pushview synth bad options and seeds files"
 add_test(NAME "cli: pushview crop cuts windows around the targets, bad input refused"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_crop.sh $<TARGET_FILE:pushview> ${PROJECT_SOURCE_DIR})
 add_test(NAME "cli: pushview run on a raw frame and a scene"
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_run_ok.sh $<TARGET_FILE:pushview>)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_run_ok.sh $<TARGET_FILE:pushview> ${PROJECT_SOURCE_DIR})
 
 # Hostile input files through the CLI: one line naming the file, exit 2, no result, no hang.
 add_test(NAME "dataset: pushview on hostile input files"

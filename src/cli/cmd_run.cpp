@@ -1,4 +1,5 @@
 // `pushview run`: one frame through the pipeline, result directory out.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,11 +48,38 @@ void check_target_in_frame(const Eigen::Vector2d& px, const Frame& frame, const 
   throw InputError(origin, msg);
 }
 
+// --explain: the automatic target choice's candidates as they were scored
+// (docs/method.md, "Target choice"), best first; the chosen one starred.
+void print_candidates(const PipelineResult& r, bool named) {
+  if (named) {
+    std::printf("target named by pixel: no ranking\n");
+    return;
+  }
+  if (r.candidates.empty()) {
+    std::printf("%s: no ranking\n", r.fruit ? "one fruit candidate" : "no fruit candidate");
+    return;
+  }
+  std::vector<CandidateScore> c = r.candidates;
+  std::stable_sort(c.begin(), c.end(), [](const CandidateScore& a, const CandidateScore& b) { return a.score > b.score; });
+  std::printf("target choice (docs/method.md, \"Target choice\"): score = completed area x centrality x weights\n");
+  std::printf("   type     box x,y wxh          area px  depth m  centre px   r_o   occluded border centre branch     score\n");
+  auto yes = [](bool b) { return b ? "yes" : "-"; };
+  for (const CandidateScore& s : c) {
+    char box[40];
+    std::snprintf(box, sizeof box, "%d,%d %dx%d", s.bbox.x, s.bbox.y, s.bbox.width, s.bbox.height);
+    std::printf("%s  %-7s%s %-20s %7.0f  %7.3f  %4.0f,%-4.0f  %5.2f  %-8s %-6s %-6s %-6s %9.0f\n", s.chosen ? "*" : " ",
+                to_string(s.type), s.type_known ? " " : "?", box, s.area_px, s.depth_m, s.center_px.x(),
+                s.center_px.y(), s.occlusion_ratio, yes(s.occluded), yes(s.at_border), yes(s.holds_centre),
+                yes(s.branch_crossed), s.score);
+  }
+}
+
 }  // namespace
 
 void register_run(CLI::App& app) {
   struct Opts {
     std::string scene, rgb, depth, camera, out, config, fruit, target_px;
+    bool explain = false;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand("run", "Run the pipeline on one scene or raw RGB-D frame; write result.json and masks");
@@ -64,6 +92,8 @@ void register_run(CLI::App& app) {
   sub->add_option("--fruit", o->fruit, "Request a fruit type")->check(CLI::IsMember({"apple", "lemon", "orange"}));
   sub->add_option("--target-px", o->target_px,
                   "Name the target: the fruit at (or within one fruit radius of) image pixel U,V");
+  sub->add_flag("--explain", o->explain,
+                 "Print the automatic target choice's candidates with their scores (type? = a guessed type)");
   scene->excludes(rgb)->excludes(depth)->excludes(camera);
   rgb->needs(depth)->needs(camera);
   depth->needs(rgb);
@@ -92,6 +122,7 @@ void register_run(CLI::App& app) {
         result.status == Status::NoBranch ? std::string(" (") + to_string(result.no_branch_reason) + ")" : "";
     std::printf("%s: %s%s, %zu lines, %.1f ms -> %s/result.json\n", id.c_str(), to_string(result.status),
                 reason.c_str(), result.lines.size(), total, o->out.c_str());
+    if (o->explain) print_candidates(result, cfg.pipeline.target_px.has_value());
     const NoBranchReason why = result.no_branch_reason;
     const char* no_depth =
         why == NoBranchReason::OccluderWithoutDepth

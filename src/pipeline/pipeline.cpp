@@ -74,6 +74,7 @@ Choice choose_auto_target(PipelineResult& r, const FruitCandidates& found, const
   std::vector<RankedCandidate> ranked = rank_candidates(candidates, f, cfg, found.colour_found);
   const RankedCandidate* best = best_ranked(ranked, cfg.target.occluded_first);
   c.blob = best->blob;
+  r.candidates = candidate_scores(ranked, c.blob);
   if (cfg.target.branch_weight == 1.0 || cfg.target.occluded_first) return c;
   const FruitBlob* first = c.blob;
   clock.lap("target_choice");
@@ -86,6 +87,7 @@ Choice choose_auto_target(PipelineResult& r, const FruitCandidates& found, const
   c.lines_found = true;
   weight_by_branches(ranked, r.lines, f.K, cfg.target);
   best = best_ranked(ranked, false);
+  r.candidates = candidate_scores(ranked, best->blob);
   if (best->blob != first) c.blob = best->blob, c.analysed.reset();
   return c;
 }

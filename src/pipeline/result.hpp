@@ -74,6 +74,25 @@ struct PushAction {
   bool crosses_frustum = false;  // which case of the push-point rule applied
 };
 
+// One candidate of the automatic target choice as it was scored
+// (docs/method.md, "Target choice", steps 3-5), for `pushview run --explain`;
+// not part of result.json. The factors that took part are flagged.
+struct CandidateScore {
+  FruitType type = FruitType::Orange;
+  bool type_known = true;      // false: the green window's guess
+  cv::Rect bbox;               // visible part's box, image pixels
+  double area_px = 0;          // visible part
+  double depth_m = 0;          // its median depth
+  Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  // quick completion's centre
+  double occlusion_ratio = 0;  // quick completion's area(hidden) / area(visible)
+  bool occluded = false;       // occluded_weight applied
+  bool at_border = false;      // border_weight applied
+  bool holds_centre = false;   // centre_weight applied
+  bool branch_crossed = false; // branch_weight applied (step 5)
+  double score = 0;            // the final score; the highest is the target
+  bool chosen = false;
+};
+
 struct PipelineResult {
   Status status = Status::NoFruit;
   TargetSource target_source = TargetSource::Auto;
@@ -83,6 +102,9 @@ struct PipelineResult {
   std::vector<Segment3D> lines;     // every detected 3D segment
   std::optional<PushAction> push;
   std::vector<std::pair<std::string, double>> timings_ms;  // per stage, then "total"
+  // The ranked candidates of the automatic choice, when there were several
+  // (empty with a named pixel or a single candidate).
+  std::vector<CandidateScore> candidates;
 };
 
 }  // namespace pushview

@@ -174,8 +174,10 @@ std::vector<RankedCandidate> rank_candidates(const std::vector<FruitBlob>& candi
       if (e.occluded) rc.score *= tc.occluded_weight;
       const cv::Rect bb = cv::boundingRect(e.mask_full);
       const bool at_border = bb.x <= 0 || bb.y <= 0 || bb.x + bb.width >= f.bgr.cols || bb.y + bb.height >= f.bgr.rows;
+      rc.at_border = at_border;
       if (at_border) rc.score *= tc.border_weight;
-      if (out.size() < colour_found && c.mask.at<uchar>(centre_px)) rc.score *= tc.centre_weight;
+      rc.holds_centre = out.size() < colour_found && c.mask.at<uchar>(centre_px);
+      if (rc.holds_centre) rc.score *= tc.centre_weight;
     }
     out.push_back(std::move(rc));
   }
@@ -198,7 +200,29 @@ void weight_by_branches(std::vector<RankedCandidate>& ranked, const std::vector<
   for (auto& c : ranked)
     if (c.quick.occluded &&
         hidden_pixels_crossed(lines, c.quick, K) >= tc.branch_min_cross_diameters * c.quick.size_px.maxCoeff())
-      c.score *= tc.branch_weight;
+      c.score *= tc.branch_weight, c.branch_crossed = true;
+}
+
+std::vector<CandidateScore> candidate_scores(const std::vector<RankedCandidate>& ranked, const FruitBlob* chosen) {
+  std::vector<CandidateScore> out;
+  for (const RankedCandidate& c : ranked) {
+    CandidateScore s;
+    s.type = c.blob->type;
+    s.type_known = c.blob->type_known;
+    s.bbox = c.blob->bbox;
+    s.area_px = c.blob->area_px;
+    s.depth_m = c.blob->depth_median_m;
+    s.center_px = c.quick.center_px;
+    s.occlusion_ratio = c.quick.occlusion_ratio;
+    s.occluded = c.quick.occluded;
+    s.at_border = c.at_border;
+    s.holds_centre = c.holds_centre;
+    s.branch_crossed = c.branch_crossed;
+    s.score = c.score;
+    s.chosen = c.blob == chosen;
+    out.push_back(s);
+  }
+  return out;
 }
 
 const FruitBlob* requested_fruit(std::vector<FruitBlob>& candidates, const cv::Mat& hsv, const Frame& f,

@@ -30,7 +30,12 @@ struct RankedCandidate {
   const FruitBlob* blob = nullptr;
   FruitEstimate quick;  // the geometric (ellipse) analysis
   double score = 0;
+  bool at_border = false, holds_centre = false, branch_crossed = false;  // the weights applied
 };
+
+// The ranking as the result reports it (PipelineResult::candidates), the
+// chosen blob flagged.
+std::vector<CandidateScore> candidate_scores(const std::vector<RankedCandidate>& ranked, const FruitBlob* chosen);
 
 // Each candidate with its quick (ellipse) analysis and its score; the first
 // colour_found of them came from a colour search.

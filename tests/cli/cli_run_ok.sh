@@ -2,6 +2,7 @@
 # `pushview run` on a good frame exits 0 and writes a contract-shaped result.
 set -eu
 PV="$1"
+ROOT="${2:-}"  # the project, for a committed scene with several fruit
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
 python3 - "$T" <<'PY'
 import sys, zlib, struct, json, math
@@ -55,3 +56,17 @@ for d in ('out_req_on', 'out_req_near'):
 far = json.load(open(sys.argv[1] + '/out_req_far/result.json'))
 assert far['target_source'] == 'request' and far['status'] == 'no_fruit' and far['fruit'] is None, far['status']
 PY
+# --explain: the automatic choice's candidates, one starred; a single
+# candidate or a named pixel say there was no ranking.
+"$PV" run --scene "$T/scene_a" --out "$T/out_explain1" --fruit orange --explain > "$T/explain1"
+grep -q "one fruit candidate: no ranking" "$T/explain1"
+"$PV" run --scene "$T/scene_a" --out "$T/out_explain2" --target-px 160,112 --explain > "$T/explain2"
+grep -q "target named by pixel: no ranking" "$T/explain2"
+if [ -n "$ROOT" ]; then
+  "$PV" run --scene "$ROOT/benchmarks/scenes/apple_overcast_01" --out "$T/out_explain3" --explain > "$T/explain3"
+  grep -q "score = completed area x centrality x weights" "$T/explain3"
+  rows=$(grep -cE '^[* ]  (apple|lemon|orange)' "$T/explain3")
+  starred=$(grep -cE '^\*  ' "$T/explain3")
+  [ "$rows" -ge 2 ] && [ "$starred" -eq 1 ] || { echo "FAIL --explain: $rows rows, $starred starred"; cat "$T/explain3"; exit 1; }
+  echo "ok   --explain: $rows candidates, one chosen"
+fi

@@ -108,3 +108,47 @@ TEST_CASE("the apple at the image centre is the target over an occluded one besi
   cfg.target.centre_weight = 1.0;
   CHECK(target_id(cfg) == 1);
 }
+
+TEST_CASE("the result lists the ranked candidates: one chosen, the highest score, its weights flagged; none with a named pixel",
+          "[target][explain]") {
+  RayScene s;
+  s.K = centred_camera(640, 480, 600);
+  s.background_z = 2.5;
+  const cv::Vec3b red{40, 30, 185};
+  const cv::Vec3b leaf{40, 120, 50};
+  const cv::Vec3b bark{62, 78, 96};
+  // As above: apple 0 at the centre under a leaf, apple 1 off-centre behind a branch.
+  s.ellipsoids.push_back({{0.0, 0.0, 1.0}, {0.038, 0.038, 0.038}, red});
+  s.ellipsoids.push_back({{0.0, 0.03, 0.93}, {0.035, 0.02, 0.004}, leaf});
+  s.ellipsoids.push_back({{0.16, -0.01, 1.0}, {0.038, 0.038, 0.038}, red});
+  s.cylinders.push_back({{0.175, -0.35, 0.92}, {0.175, 0.30, 0.92}, 0.010, bark});
+  const Rendered rd = render(s);
+  PipelineConfig cfg;
+  cfg.target.centre_weight = 1.0;
+  const EllipseCompletion ellipse(cfg.ellipse);
+  const PipelineResult r = run_pipeline(rd.frame, cfg, ellipse);
+  REQUIRE(r.candidates.size() >= 2);
+  int chosen = 0;
+  double best = 0;
+  for (const CandidateScore& c : r.candidates) best = std::max(best, c.score);
+  for (const CandidateScore& c : r.candidates) {
+    if (!c.chosen) continue;
+    ++chosen;
+    CHECK(c.score == best);
+    CHECK(c.occluded);
+    CHECK(c.branch_crossed);  // apple 1, behind the branch
+    // Its box is the result's visible fruit's.
+    REQUIRE(r.fruit);
+    CHECK((c.bbox & cv::boundingRect(r.fruit->mask_visible)).area() > 0);
+    CHECK(c.center_px.x() > 400);  // apple 1 projects at u = 320 + 600 * 0.16 = 416
+  }
+  CHECK(chosen == 1);
+  // Without step 5 no candidate carries the branch weight.
+  PipelineConfig no_branch = cfg;
+  no_branch.target.branch_weight = 1.0;
+  for (const CandidateScore& c : run_pipeline(rd.frame, no_branch, ellipse).candidates) CHECK_FALSE(c.branch_crossed);
+  // The caller named the target: no ranking.
+  PipelineConfig named = cfg;
+  named.target_px = Eigen::Vector2d(320, 240);
+  CHECK(run_pipeline(rd.frame, named, ellipse).candidates.empty());
+}
