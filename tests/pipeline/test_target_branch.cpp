@@ -34,6 +34,23 @@ Segment3D column(const Intrinsics& K, double u, double z) {
   return {backproject(K, u, 20, z), backproject(K, u, 180, z)};
 }
 
+// Two occluded apples on a 640x480 camera (f = 600 px) at 1 m: apple 0 at
+// the image centre, a leaf of its size over its lower part; apple 1
+// off-centre (u = 416), a branch in front across its right part.
+Rendered two_occluded_apples() {
+  RayScene s;
+  s.K = centred_camera(640, 480, 600);
+  s.background_z = 2.5;
+  const cv::Vec3b red{40, 30, 185};
+  const cv::Vec3b leaf{40, 120, 50};
+  const cv::Vec3b bark{62, 78, 96};
+  s.ellipsoids.push_back({{0.0, 0.0, 1.0}, {0.038, 0.038, 0.038}, red});
+  s.ellipsoids.push_back({{0.0, 0.03, 0.93}, {0.035, 0.02, 0.004}, leaf});
+  s.ellipsoids.push_back({{0.16, -0.01, 1.0}, {0.038, 0.038, 0.038}, red});
+  s.cylinders.push_back({{0.175, -0.35, 0.92}, {0.175, 0.30, 0.92}, 0.010, bark});
+  return render(s);
+}
+
 }  // namespace
 
 TEST_CASE("a line crossing a fruit's hidden half in front of it counts its chord; behind it or over the visible half, nothing",
@@ -60,19 +77,7 @@ TEST_CASE("a line crossing a fruit's hidden half in front of it counts its chord
 
 TEST_CASE("of two occluded apples the one a branch hides is the target, the more central one without the branch rule",
           "[target][branch]") {
-  RayScene s;
-  s.K = centred_camera(640, 480, 600);
-  s.background_z = 2.5;
-  const cv::Vec3b red{40, 30, 185};
-  const cv::Vec3b leaf{40, 120, 50};
-  const cv::Vec3b bark{62, 78, 96};
-  // Apple 0 at the image centre, a leaf of its size over its lower part;
-  // apple 1 off-centre, a branch in front across its right part.
-  s.ellipsoids.push_back({{0.0, 0.0, 1.0}, {0.038, 0.038, 0.038}, red});
-  s.ellipsoids.push_back({{0.0, 0.03, 0.93}, {0.035, 0.02, 0.004}, leaf});
-  s.ellipsoids.push_back({{0.16, -0.01, 1.0}, {0.038, 0.038, 0.038}, red});
-  s.cylinders.push_back({{0.175, -0.35, 0.92}, {0.175, 0.30, 0.92}, 0.010, bark});
-  const Rendered rd = render(s);
+  const Rendered rd = two_occluded_apples();
   PipelineConfig cfg;
   const EllipseCompletion ellipse(cfg.ellipse);
   auto target_id = [&](const PipelineConfig& c) { return chosen_object(run_pipeline(rd.frame, c, ellipse), rd.ids, {0, 2}); };
@@ -111,18 +116,7 @@ TEST_CASE("the apple at the image centre is the target over an occluded one besi
 
 TEST_CASE("the result lists the ranked candidates: one chosen, the highest score, its weights flagged; none with a named pixel",
           "[target][explain]") {
-  RayScene s;
-  s.K = centred_camera(640, 480, 600);
-  s.background_z = 2.5;
-  const cv::Vec3b red{40, 30, 185};
-  const cv::Vec3b leaf{40, 120, 50};
-  const cv::Vec3b bark{62, 78, 96};
-  // As above: apple 0 at the centre under a leaf, apple 1 off-centre behind a branch.
-  s.ellipsoids.push_back({{0.0, 0.0, 1.0}, {0.038, 0.038, 0.038}, red});
-  s.ellipsoids.push_back({{0.0, 0.03, 0.93}, {0.035, 0.02, 0.004}, leaf});
-  s.ellipsoids.push_back({{0.16, -0.01, 1.0}, {0.038, 0.038, 0.038}, red});
-  s.cylinders.push_back({{0.175, -0.35, 0.92}, {0.175, 0.30, 0.92}, 0.010, bark});
-  const Rendered rd = render(s);
+  const Rendered rd = two_occluded_apples();
   PipelineConfig cfg;
   cfg.target.centre_weight = 1.0;
   const EllipseCompletion ellipse(cfg.ellipse);
