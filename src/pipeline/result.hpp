@@ -89,7 +89,7 @@ struct CandidateScore {
   bool at_border = false;      // border_weight applied
   bool holds_centre = false;   // centre_weight applied
   bool branch_crossed = false; // branch_weight applied (step 5)
-  double score = 0;            // the final score; the highest is the target
+  double score = 0;            // the final score; the highest is the target (target.occluded_first: the occluded first)
   bool chosen = false;
 };
 
