@@ -60,9 +60,11 @@ void print_candidates(const PipelineResult& r, bool named) {
     return;
   }
   std::vector<CandidateScore> c = r.candidates;
-  std::stable_sort(c.begin(), c.end(), [](const CandidateScore& a, const CandidateScore& b) { return a.score > b.score; });
+  std::stable_sort(c.begin(), c.end(),
+                   [](const CandidateScore& a, const CandidateScore& b) { return a.score > b.score; });
   std::printf("target choice (docs/method.md, \"Target choice\"): score = completed area x centrality x weights\n");
-  std::printf("   type     box x,y wxh          area px  depth m  centre px   r_o   occluded border centre branch     score\n");
+  std::printf("   type     box x,y wxh          area px  depth m  centre px   r_o   occluded border centre branch"
+              "     score\n");
   auto yes = [](bool b) { return b ? "yes" : "-"; };
   for (const CandidateScore& s : c) {
     char box[40];

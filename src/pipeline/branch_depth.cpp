@@ -35,7 +35,8 @@ cv::Mat depth_ridges(const cv::Mat& depth_raw_m, const Intrinsics& K, double max
   const size_t stride = depth_m.step1();
   auto behind = [&](int r, int c, float z, float margin) {
     // One unsigned compare per axis: a negative index wraps past the size.
-    if (static_cast<unsigned>(r) >= static_cast<unsigned>(rows) || static_cast<unsigned>(c) >= static_cast<unsigned>(cols))
+    if (static_cast<unsigned>(r) >= static_cast<unsigned>(rows) ||
+        static_cast<unsigned>(c) >= static_cast<unsigned>(cols))
       return false;
     const float zs = z0[static_cast<size_t>(r) * stride + static_cast<size_t>(c)];
     return zs <= 0 ? holes_far : zs > z + margin;
