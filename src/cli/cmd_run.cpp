@@ -50,8 +50,8 @@ void check_target_in_frame(const Eigen::Vector2d& px, const Frame& frame, const 
 
 // --explain: the automatic target choice's candidates as they were scored
 // (docs/method.md, "Target choice"), best first; the chosen one starred.
-void print_candidates(const PipelineResult& r, bool named) {
-  if (named) {
+void print_candidates(const PipelineResult& r) {
+  if (r.target_source == TargetSource::Request) {
     std::printf("target named by pixel: no ranking\n");
     return;
   }
@@ -124,7 +124,7 @@ void register_run(CLI::App& app) {
         result.status == Status::NoBranch ? std::string(" (") + to_string(result.no_branch_reason) + ")" : "";
     std::printf("%s: %s%s, %zu lines, %.1f ms -> %s/result.json\n", id.c_str(), to_string(result.status),
                 reason.c_str(), result.lines.size(), total, o->out.c_str());
-    if (o->explain) print_candidates(result, cfg.pipeline.target_px.has_value());
+    if (o->explain) print_candidates(result);
     const NoBranchReason why = result.no_branch_reason;
     const char* no_depth =
         why == NoBranchReason::OccluderWithoutDepth
