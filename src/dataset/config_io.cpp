@@ -198,13 +198,17 @@ template <class F> void visit(LineSupportConfig& c, F&& f) {
   f("dropout_probe_step", c.dropout_probe_step);
   f("dropout_min_readings", c.dropout_min_readings);
 }
+template <class F> void visit(LineCrossingConfig& c, F&& f) {
+  f("enabled", c.enabled); f("band_m", c.band_m); f("min_share", c.min_share);
+  f("min_angle_rad", c.min_angle_rad); f("sample_step_m", c.sample_step_m);
+}
 template <class F> void visit(PipelineConfig& c, F&& f) {
   f("fruit", c.fruit); f("roi", c.roi); f("ellipse", c.ellipse);
   f("completion_guard", c.completion_guard); f("sphere_completion", c.sphere_completion);
   f("free_space", c.free_space); f("occluder", c.occluder);
   f("view_gradient", c.view_gradient); f("colour_constancy", c.colour_constancy);
   f("branch", c.branch); f("branch_depth", c.branch_depth); f("hough2d", c.hough2d); f("hough3d", c.hough3d);
-  f("line_support", c.line_support); f("ransac", c.ransac);
+  f("line_support", c.line_support); f("line_crossing", c.line_crossing); f("ransac", c.ransac);
   f("line_decision", c.line_decision); f("push", c.push); f("target", c.target);
   f("always_detect_lines", c.always_detect_lines);
 }

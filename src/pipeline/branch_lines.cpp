@@ -9,6 +9,7 @@
 #include "pipeline/branch_segmentation.hpp"
 #include "pipeline/hough2d.hpp"
 #include "pipeline/hough3d.hpp"
+#include "pipeline/line_crossing.hpp"
 #include "pipeline/line_support.hpp"
 #include "pipeline/working_resolution.hpp"
 
@@ -37,6 +38,8 @@ void detect_lines_at(PipelineResult& r, const cv::Mat& hsv, const Frame& f, cons
                                : detect_segments_3d(segs2d, branch, depth_m, f.K, cfg.hough3d);
   // Lines found on a surface, not standing in front of it, are no branch.
   r.lines = keep_lines_standing_out(r.lines, depth_m, f.K, cfg.line_support);
+  // A line across a longer one is that branch's width or a stalk on it.
+  r.lines = drop_lines_across_branches(r.lines, cfg.line_crossing);
   clock.lap(cfg.line_estimator && cfg.line_estimator->name() != "hough3d" ? "lines_3d" : "hough3d");
 }
 

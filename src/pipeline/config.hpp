@@ -677,6 +677,22 @@ struct LineSupportConfig {
   int dropout_min_readings = 3;
 };
 
+// Lines across a branch (line_crossing.hpp; docs/method.md, "Lines across a
+// branch"; not in the paper): after the depth check, a line with at least
+// min_share of its samples (every sample_step_m) within band_m of a longer
+// kept line, in a direction more than min_angle_rad from it, crosses that
+// branch and is dropped. band_m is about a branch's radius plus the 3D
+// lines' scatter about its axis; min_angle_rad, 15 degrees, is where two
+// lines stop being one branch's (the 3D duplicates merge within
+// hough3d.merge_angle_rad). enabled = false keeps every line.
+struct LineCrossingConfig {
+  bool enabled = true;
+  double band_m = 0.02;
+  double min_share = 0.5;
+  double min_angle_rad = 0.26;
+  double sample_step_m = 0.01;
+};
+
 // The RANSAC line baseline beside Algorithm 1 (src/pcl_lines/, "lines":
 // "ransac"): the branch points as a cloud, a voxel grid, then lines by
 // pcl::SACSegmentation (SACMODEL_LINE) extracted one after the other, each
@@ -796,6 +812,7 @@ struct PipelineConfig {
   Hough2DConfig hough2d;
   Hough3DConfig hough3d;
   LineSupportConfig line_support;
+  LineCrossingConfig line_crossing;
   LineDecisionConfig line_decision;
   PushConfig push;
   RansacLinesConfig ransac;
