@@ -690,7 +690,7 @@ struct LineCrossingConfig {
   double band_m = 0.02;
   double min_share = 0.5;
   double min_angle_rad = 0.26;
-  double sample_step_m = 0.01;
+  double sample_step_m = 0.01;  // <= 0: 0.01; under 0.001: 0.001
 };
 
 // The RANSAC line baseline beside Algorithm 1 (src/pcl_lines/, "lines":

@@ -20,7 +20,9 @@ double angle_between_rad(const Segment3D& a, const Segment3D& b) {
 }  // namespace
 
 double share_within_band(const Segment3D& line, const Segment3D& other, const LineCrossingConfig& cfg) {
-  const int n = std::max(1, static_cast<int>(std::floor(length_m(line) / std::max(1e-4, cfg.sample_step_m))));
+  // A step of 0 or less is the default 1 cm; one under 1 mm samples no finer.
+  const double step_m = cfg.sample_step_m > 0 ? std::max(cfg.sample_step_m, 0.001) : 0.01;
+  const int n = std::max(1, static_cast<int>(std::floor(length_m(line) / step_m)));
   int within = 0;
   for (int k = 0; k <= n; ++k) {
     const Eigen::Vector3d p = line.p0_m + (double(k) / n) * (line.p1_m - line.p0_m);

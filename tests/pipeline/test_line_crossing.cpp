@@ -105,3 +105,16 @@ TEST_CASE("which lines are kept does not depend on the frame they are given in",
     for (size_t i = 0; i < out.size(); ++i) CHECK((q.inverse() * (out[i].p0_m - t) - ref[i].p0_m).norm() < 1e-9);
   }
 }
+
+TEST_CASE("a sample step of zero, or far under a millimetre, still samples the line", "[line_crossing]") {
+  // A config may set any number; a zero step is the default 1 cm and a step
+  // under 1 mm samples at 1 mm, so the share stays the same and finite.
+  const Segment3D across = line_at({0, 0, 1}, 40, 0.10);
+  LineCrossingConfig cfg;
+  const double ref = share_within_band(across, kMain, cfg);
+  cfg.sample_step_m = 0;
+  CHECK(share_within_band(across, kMain, cfg) == Approx(ref));
+  cfg.sample_step_m = 1e-12;
+  const double fine = share_within_band(across, kMain, cfg);
+  CHECK(fine == Approx(2 * 0.02 / std::sin(deg_to_rad(40)) / 0.10).margin(0.02));  // the band's true share
+}
