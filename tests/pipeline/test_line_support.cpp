@@ -262,3 +262,17 @@ TEST_CASE("only fruit-shaped candidates are kept out of the branch mask", "[line
     CHECK(cv::countNonZero(fruit_pixels_for_branches(tb, far, K, fruit, 0.4) & strip) == cv::countNonZero(strip));
   }
 }
+
+TEST_CASE("a sample step of zero, or far under a millimetre, still judges the line", "[line_support]") {
+  // A config may set any number: a zero step is the default 1 cm, and one
+  // under 1 mm samples at 1 mm (a finite loop with the same verdict).
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const BranchFrame sky = branch_before_wall(K, 0.0);
+  LineSupportConfig cfg;
+  const double ref = line_stand_out_share(sky.axis, sky.r.frame.depth_m, K, cfg);
+  REQUIRE(ref > 0.9);
+  cfg.sample_step_m = 0;
+  CHECK(line_stand_out_share(sky.axis, sky.r.frame.depth_m, K, cfg) == Approx(ref));
+  cfg.sample_step_m = 1e-12;
+  CHECK(line_stand_out_share(sky.axis, sky.r.frame.depth_m, K, cfg) > 0.9);
+}
