@@ -60,6 +60,26 @@ bool jpeg_size(const std::string& b, ImageHeader& h) {
 
 std::string size_text(const ImageHeader& h) { return std::to_string(h.width) + "x" + std::to_string(h.height); }
 
+// PNG: every chunk's declared length must fit in what is left of the file
+// (its 12 bytes of length, type and CRC included); libpng would otherwise
+// allocate the declared length first (a 100-byte file declaring a 1.9 GB
+// chunk) before finding the file short. A file that ends between chunks is
+// left to libpng, which reports it as truncated.
+void check_png_chunk_lengths(const std::string& b, const std::string& origin) {
+  const auto* p = reinterpret_cast<const unsigned char*>(b.data());
+  std::size_t pos = 8;
+  while (pos + 8 <= b.size()) {
+    const uint32_t len = be32(p + pos);
+    const std::string type(reinterpret_cast<const char*>(p + pos + 4), 4);
+    const std::size_t left = b.size() - pos;
+    if (len > 0x7fffffffu || std::size_t(len) + 12 > left)
+      throw InputError(origin, "corrupt PNG: a chunk declares " + std::to_string(len) + " bytes where the file has " +
+                                   std::to_string(left >= 12 ? left - 12 : 0) + " left (re-export the image)");
+    if (type == "IEND") return;
+    pos += std::size_t(len) + 12;
+  }
+}
+
 // --- libpng, setjmp-safe: everything that changes after setjmp lives in
 // this struct (reached through a pointer), never in locals of the function
 // that calls setjmp.
@@ -172,6 +192,7 @@ cv::Mat decode_image(const std::string& bytes, const std::string& origin, std::s
       throw InputError(origin, "corrupt JPEG: decoded size differs from the header");
     return img;
   }
+  check_png_chunk_lengths(bytes, origin);
   PngRead st;
   st.data = reinterpret_cast<const unsigned char*>(bytes.data());
   st.size = bytes.size();

@@ -175,6 +175,20 @@ TEST_CASE("images: the pixel cap is checked from the header, libpng prints nothi
   const std::string good = png_bytes(cv::Mat(16, 16, CV_8UC3, cv::Scalar(1, 2, 3)));
   CHECK(stderr_of([&] { decode_image(good.substr(0, good.size() - 30), "t.png", 1 << 26); }).empty());
 
+  // A chunk declaring more bytes than the file holds (the fuzz target's
+  // 77-byte file with a PLTE of 1.9 GB, which libpng allocated before
+  // finding the file short) is refused before decoding, naming the length.
+  std::string huge = good;
+  const size_t idat8 = huge.find("IDAT");
+  for (int k = 0; k < 4; ++k) huge[idat8 - 4 + k] = char(0x73);  // 0x73737373 = 1936946035 bytes
+  CHECK_THAT(error_of([&] { decode_image(huge, "c.png", 1 << 26); }).problem(),
+             Catch::Contains("corrupt PNG") && Catch::Contains("1936946035 bytes"));
+  // The file ending inside a chunk is the same error; the chunk lengths of a
+  // whole file, with bytes after IEND, pass.
+  CHECK_THAT(error_of([&] { decode_image(good.substr(0, good.size() - 30), "t.png", 1 << 26); }).problem(),
+             Catch::Contains("corrupt PNG"));
+  CHECK(decode_image(good + "trailing", "g.png", 1 << 26).size() == cv::Size(16, 16));
+
   SECTION("the cap comes from PUSHVIEW_MAX_IMAGE_PIXELS") {
     TempDir d;
     const std::string path = (d.path / "rgb.png").string();
