@@ -76,6 +76,48 @@ void print_candidates(const PipelineResult& r) {
   }
 }
 
+// "0.123 m at 1.19-1.17 m": a 3D line's length and its ends' depths.
+std::string line_extent(const Segment3D& s) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3f m at %.2f-%.2f m", (s.p1_m - s.p0_m).norm(), s.p0_m.z(), s.p1_m.z());
+  return buf;
+}
+
+// "line 3 (0.169 m)": a kept line by its index, or by its length alone when
+// the lines kept for the target no longer hold it.
+std::string kept_line_name(const PipelineResult& r, const Segment3D& s) {
+  char len[32];
+  std::snprintf(len, sizeof len, "%.3f m", (s.p1_m - s.p0_m).norm());
+  for (size_t i = 0; i < r.lines.size(); ++i)
+    if (r.lines[i].p0_m == s.p0_m && r.lines[i].p1_m == s.p1_m) return "line " + std::to_string(i) + " (" + len + ")";
+  return std::string("a ") + len + " line";
+}
+
+// --explain: the 3D lines kept, the one pushed marked, and those the checks
+// after the estimator dropped, with why (docs/method.md, "Lines that stand
+// out" and "Lines across a branch").
+void print_lines(const PipelineResult& r, const PipelineConfig& cfg) {
+  std::printf("3D lines (docs/method.md, stages 9-10): %zu kept, %zu dropped by the checks\n", r.lines.size(),
+              r.dropped_lines.size());
+  for (size_t i = 0; i < r.lines.size(); ++i) {
+    const bool pushed = r.push && r.push->line_index == static_cast<int>(i);
+    std::string row = "  line " + std::string(i < 10 ? " " : "") + std::to_string(i) + "  " + line_extent(r.lines[i]);
+    if (r.lines[i].near_view) row += "  near the view";
+    if (pushed) row += "  <- pushed";
+    std::printf("%s\n", row.c_str());
+  }
+  for (const DroppedLine& d : r.dropped_lines) {
+    char why[160];
+    if (d.check == DroppedLine::Check::StandsOut)
+      std::snprintf(why, sizeof why, "stands out on %.0f%% of its samples (line_support.min_share %.0f%%)",
+                    100 * d.share, 100 * cfg.line_support.min_share);
+    else
+      std::snprintf(why, sizeof why, "crosses %s at %.0f deg, %.0f%% of it within %.0f mm",
+                    kept_line_name(r, d.crossed).c_str(), d.angle_deg, 100 * d.share, 1000 * cfg.line_crossing.band_m);
+    std::printf("  dropped  %-26s%s\n", line_extent(d.line).c_str(), why);
+  }
+}
+
 }  // namespace
 
 void register_run(CLI::App& app) {
@@ -95,7 +137,8 @@ void register_run(CLI::App& app) {
   sub->add_option("--target-px", o->target_px,
                   "Name the target: the fruit at (or within one fruit radius of) image pixel U,V");
   sub->add_flag("--explain", o->explain,
-                 "Print the automatic target choice's candidates with their scores (type? = a guessed type)");
+                 "Print the automatic target choice's candidates with their scores (type? = a guessed type), "
+                 "and the 3D lines kept and dropped, with why");
   scene->excludes(rgb)->excludes(depth)->excludes(camera);
   rgb->needs(depth)->needs(camera);
   depth->needs(rgb);
@@ -124,7 +167,10 @@ void register_run(CLI::App& app) {
         result.status == Status::NoBranch ? std::string(" (") + to_string(result.no_branch_reason) + ")" : "";
     std::printf("%s: %s%s, %zu lines, %.1f ms -> %s/result.json\n", id.c_str(), to_string(result.status),
                 reason.c_str(), result.lines.size(), total, o->out.c_str());
-    if (o->explain) print_candidates(result);
+    if (o->explain) {
+      print_candidates(result);
+      print_lines(result, cfg.pipeline);
+    }
     const NoBranchReason why = result.no_branch_reason;
     const char* no_depth =
         why == NoBranchReason::OccluderWithoutDepth

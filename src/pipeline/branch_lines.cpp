@@ -37,9 +37,10 @@ void detect_lines_at(PipelineResult& r, const cv::Mat& hsv, const Frame& f, cons
   r.lines = cfg.line_estimator ? cfg.line_estimator->detect(segs2d, branch, depth_m, f.K)
                                : detect_segments_3d(segs2d, branch, depth_m, f.K, cfg.hough3d);
   // Lines found on a surface, not standing in front of it, are no branch.
-  r.lines = keep_lines_standing_out(r.lines, depth_m, f.K, cfg.line_support);
+  r.dropped_lines.clear();
+  r.lines = keep_lines_standing_out(r.lines, depth_m, f.K, cfg.line_support, &r.dropped_lines);
   // A line across a longer one is that branch's width or a stalk on it.
-  r.lines = drop_lines_across_branches(r.lines, cfg.line_crossing);
+  r.lines = drop_lines_across_branches(r.lines, cfg.line_crossing, &r.dropped_lines);
   clock.lap(cfg.line_estimator && cfg.line_estimator->name() != "hough3d" ? "lines_3d" : "hough3d");
 }
 

@@ -31,7 +31,8 @@ double share_within_band(const Segment3D& line, const Segment3D& other, const Li
   return double(within) / (n + 1);
 }
 
-std::vector<Segment3D> drop_lines_across_branches(const std::vector<Segment3D>& lines, const LineCrossingConfig& cfg) {
+std::vector<Segment3D> drop_lines_across_branches(const std::vector<Segment3D>& lines, const LineCrossingConfig& cfg,
+                                                  std::vector<DroppedLine>* dropped) {
   if (!cfg.enabled) return lines;
   std::vector<size_t> order(lines.size());
   std::iota(order.begin(), order.end(), size_t(0));
@@ -41,9 +42,20 @@ std::vector<Segment3D> drop_lines_across_branches(const std::vector<Segment3D>& 
   std::vector<size_t> kept;
   for (size_t i : order) {
     for (size_t k : kept) {
-      if (angle_between_rad(lines[i], lines[k]) <= cfg.min_angle_rad) continue;  // along it: a merge, not a crossing
-      if (share_within_band(lines[i], lines[k], cfg) >= cfg.min_share) {
+      const double angle_rad = angle_between_rad(lines[i], lines[k]);
+      if (angle_rad <= cfg.min_angle_rad) continue;  // along it: a merge, not a crossing
+      const double share = share_within_band(lines[i], lines[k], cfg);
+      if (share >= cfg.min_share) {
         keep[i] = 0;
+        if (dropped) {
+          DroppedLine d;
+          d.line = lines[i];
+          d.check = DroppedLine::Check::Crossing;
+          d.share = share;
+          d.crossed = lines[k];
+          d.angle_deg = rad_to_deg(angle_rad);
+          dropped->push_back(d);
+        }
         break;
       }
     }

@@ -21,7 +21,9 @@ double share_within_band(const Segment3D& line, const Segment3D& other, const Li
 // The lines, in their order, without those that cross a longer kept line:
 // at least cfg.min_share of their samples within cfg.band_m of it, their
 // directions more than cfg.min_angle_rad apart. Longest first, so a line
-// dropped never drops another. All of them when disabled.
-std::vector<Segment3D> drop_lines_across_branches(const std::vector<Segment3D>& lines, const LineCrossingConfig& cfg);
+// dropped never drops another. All of them when disabled. The dropped ones,
+// each with the line it crosses, are appended to `dropped` when given.
+std::vector<Segment3D> drop_lines_across_branches(const std::vector<Segment3D>& lines, const LineCrossingConfig& cfg,
+                                                  std::vector<DroppedLine>* dropped = nullptr);
 
 }  // namespace pushview

@@ -123,12 +123,21 @@ double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const
 }
 
 std::vector<Segment3D> keep_lines_standing_out(const std::vector<Segment3D>& lines, const cv::Mat& depth_m,
-                                               const Intrinsics& K, const LineSupportConfig& cfg) {
+                                               const Intrinsics& K, const LineSupportConfig& cfg,
+                                               std::vector<DroppedLine>* dropped) {
   if (!cfg.enabled) return lines;
   std::vector<Segment3D> kept;
   for (const Segment3D& l : lines) {
     const double share = line_stand_out_share(l, depth_m, K, cfg);
-    if (share < 0 || share >= cfg.min_share) kept.push_back(l);
+    if (share < 0 || share >= cfg.min_share) {
+      kept.push_back(l);
+    } else if (dropped) {
+      DroppedLine d;
+      d.line = l;
+      d.check = DroppedLine::Check::StandsOut;
+      d.share = share;
+      dropped->push_back(d);
+    }
   }
   return kept;
 }

@@ -22,8 +22,10 @@ double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const
                             const LineSupportConfig& cfg);
 
 // The lines that stand out (share >= cfg.min_share, or no sample tells:
-// nothing says the line is not a branch); all of them when disabled.
+// nothing says the line is not a branch); all of them when disabled. The
+// others, with their shares, are appended to `dropped` when given.
 std::vector<Segment3D> keep_lines_standing_out(const std::vector<Segment3D>& lines, const cv::Mat& depth_m,
-                                               const Intrinsics& K, const LineSupportConfig& cfg);
+                                               const Intrinsics& K, const LineSupportConfig& cfg,
+                                               std::vector<DroppedLine>* dropped = nullptr);
 
 }  // namespace pushview

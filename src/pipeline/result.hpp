@@ -93,6 +93,18 @@ struct CandidateScore {
   bool chosen = false;
 };
 
+// A 3D line that one of the checks after the estimator dropped
+// (docs/method.md, "Lines that stand out" and "Lines across a branch"), for
+// `pushview run --explain`; not part of result.json.
+struct DroppedLine {
+  enum class Check { StandsOut, Crossing };
+  Segment3D line{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), false};
+  Check check = Check::StandsOut;
+  double share = 0;     // StandsOut: share of its told samples that stand out; Crossing: share within the band
+  Segment3D crossed{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), false};  // Crossing: the longer kept line it crosses
+  double angle_deg = 0; // Crossing: between the two
+};
+
 struct PipelineResult {
   Status status = Status::NoFruit;
   TargetSource target_source = TargetSource::Auto;
@@ -105,6 +117,9 @@ struct PipelineResult {
   // The ranked candidates of the automatic choice, when there were several
   // (empty with a named pixel or a single candidate).
   std::vector<CandidateScore> candidates;
+  // The 3D lines the checks after the estimator dropped, for the frame's
+  // last line detection.
+  std::vector<DroppedLine> dropped_lines;
 };
 
 }  // namespace pushview

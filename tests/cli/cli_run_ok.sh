@@ -69,4 +69,19 @@ if [ -n "$ROOT" ]; then
   starred=$(grep -cE '^\*  ' "$T/explain3")
   [ "$rows" -ge 2 ] && [ "$starred" -eq 1 ] || { echo "FAIL --explain: $rows rows, $starred starred"; cat "$T/explain3"; exit 1; }
   echo "ok   --explain: $rows candidates, one chosen"
+  # ... and the 3D lines: one row per kept line, at most one pushed, and the
+  # lines the two checks dropped, each with why.
+  lines_explained() {  # FILE: the kept and dropped counts of the header match the rows
+    local kept dropped
+    kept=$(sed -n 's/^3D lines (docs\/method.md, stages 9-10): \([0-9]*\) kept, \([0-9]*\) dropped.*/\1/p' "$1")
+    dropped=$(sed -n 's/^3D lines (docs\/method.md, stages 9-10): \([0-9]*\) kept, \([0-9]*\) dropped.*/\2/p' "$1")
+    [ -n "$kept" ] && [ "$(grep -c '^  line ' "$1")" -eq "$kept" ] && [ "$(grep -c '^  dropped ' "$1")" -eq "$dropped" ] &&
+      [ "$(grep -c -- '<- pushed' "$1")" -le 1 ] || { echo "FAIL --explain lines: $1"; cat "$1"; exit 1; }
+  }
+  lines_explained "$T/explain3"
+  "$PV" run --scene "$ROOT/benchmarks/scenes-stress/orange_backlit_hard_mid" --out "$T/out_explain4" --explain > "$T/explain4"
+  lines_explained "$T/explain4"
+  grep -qE '^  dropped .*crosses line [0-9]+ \(' "$T/explain4" || { echo "FAIL: no crossing line reported"; cat "$T/explain4"; exit 1; }
+  grep -qE '^  dropped .*stands out on [0-9]+% of its samples' "$T/explain4" || { echo "FAIL: no depth-check drop reported"; cat "$T/explain4"; exit 1; }
+  echo "ok   --explain: kept and dropped lines listed"
 fi

@@ -118,3 +118,21 @@ TEST_CASE("a sample step of zero, or far under a millimetre, still samples the l
   const double fine = share_within_band(across, kMain, cfg);
   CHECK(fine == Approx(2 * 0.02 / std::sin(deg_to_rad(40)) / 0.10).margin(0.02));  // the band's true share
 }
+
+TEST_CASE("a dropped line is reported with the line it crosses", "[line_crossing][explain]") {
+  const LineCrossingConfig cfg;
+  const Segment3D across = line_at({0.05, 0, 1}, 40, 0.10);
+  std::vector<DroppedLine> dropped;
+  const std::vector<Segment3D> out = drop_lines_across_branches({across, kMain}, cfg, &dropped);
+  REQUIRE(out.size() == 1);
+  REQUIRE(dropped.size() == 1);
+  CHECK(dropped[0].check == DroppedLine::Check::Crossing);
+  CHECK(dropped[0].line.p0_m == across.p0_m);
+  CHECK(dropped[0].crossed.p0_m == kMain.p0_m);
+  CHECK(dropped[0].angle_deg == Approx(40).margin(1e-6));
+  CHECK(dropped[0].share == Approx(7.0 / 11.0));
+  // Nothing dropped, nothing reported; disabled, nothing either.
+  dropped.clear();
+  drop_lines_across_branches({kMain, line_at({0, 0, 0.95}, 40, 0.10)}, cfg, &dropped);
+  CHECK(dropped.empty());
+}

@@ -203,6 +203,23 @@ TEST_CASE("a twig running behind a thicker branch stands out when the other side
   }
 }
 
+TEST_CASE("a line dropped by the depth check is reported with its share", "[line_support][explain]") {
+  const LineSupportConfig cfg;
+  const Intrinsics K = centred_camera(640, 480, 615);
+  const cv::Mat wall(K.height, K.width, CV_32FC1, cv::Scalar(1.0f));
+  const BranchFrame sky = branch_before_wall(K, 0.0);
+  const Segment3D on_wall{{-0.1, 0.0, 1.0}, {0.1, 0.0, 1.0}, false};
+  std::vector<DroppedLine> dropped;
+  CHECK(keep_lines_standing_out({on_wall}, wall, K, cfg, &dropped).empty());
+  REQUIRE(dropped.size() == 1);
+  CHECK(dropped[0].check == DroppedLine::Check::StandsOut);
+  CHECK(dropped[0].share < cfg.min_share);
+  CHECK(dropped[0].line.p0_m == on_wall.p0_m);
+  dropped.clear();
+  CHECK(keep_lines_standing_out({sky.axis}, sky.r.frame.depth_m, K, cfg, &dropped).size() == 1);
+  CHECK(dropped.empty());
+}
+
 TEST_CASE("line_support.enabled = false keeps every line", "[line_support]") {
   LineSupportConfig cfg;
   cfg.enabled = false;
