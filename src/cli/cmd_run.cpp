@@ -101,10 +101,8 @@ void print_lines(const PipelineResult& r, const PipelineConfig& cfg) {
               r.dropped_lines.size());
   for (size_t i = 0; i < r.lines.size(); ++i) {
     const bool pushed = r.push && r.push->line_index == static_cast<int>(i);
-    std::string row = "  line " + std::string(i < 10 ? " " : "") + std::to_string(i) + "  " + line_extent(r.lines[i]);
-    if (r.lines[i].near_view) row += "  near the view";
-    if (pushed) row += "  <- pushed";
-    std::printf("%s\n", row.c_str());
+    std::printf("  line %2zu  %s%s%s\n", i, line_extent(r.lines[i]).c_str(), r.lines[i].near_view ? "  near the view" : "",
+                pushed ? "  <- pushed" : "");
   }
   for (const DroppedLine& d : r.dropped_lines) {
     char why[160];

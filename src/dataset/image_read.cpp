@@ -70,12 +70,11 @@ void check_png_chunk_lengths(const std::string& b, const std::string& origin) {
   std::size_t pos = 8;
   while (pos + 8 <= b.size()) {
     const uint32_t len = be32(p + pos);
-    const std::string type(reinterpret_cast<const char*>(p + pos + 4), 4);
     const std::size_t left = b.size() - pos;
     if (len > 0x7fffffffu || std::size_t(len) + 12 > left)
       throw InputError(origin, "corrupt PNG: a chunk declares " + std::to_string(len) + " bytes where the file has " +
                                    std::to_string(left >= 12 ? left - 12 : 0) + " left (re-export the image)");
-    if (type == "IEND") return;
+    if (std::memcmp(p + pos + 4, "IEND", 4) == 0) return;
     pos += std::size_t(len) + 12;
   }
 }

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/geometry.hpp"
+#include "pipeline/line_support.hpp"
 
 namespace pushview {
 namespace {
@@ -20,9 +21,7 @@ double angle_between_rad(const Segment3D& a, const Segment3D& b) {
 }  // namespace
 
 double share_within_band(const Segment3D& line, const Segment3D& other, const LineCrossingConfig& cfg) {
-  // A step of 0 or less is the default 1 cm; one under 1 mm samples no finer.
-  const double step_m = cfg.sample_step_m > 0 ? std::max(cfg.sample_step_m, 0.001) : 0.01;
-  const int n = std::max(1, static_cast<int>(std::floor(length_m(line) / step_m)));
+  const int n = std::max(1, static_cast<int>(std::floor(length_m(line) / line_sample_step_m(cfg.sample_step_m))));
   int within = 0;
   for (int k = 0; k <= n; ++k) {
     const Eigen::Vector3d p = line.p0_m + (double(k) / n) * (line.p1_m - line.p0_m);

@@ -90,6 +90,8 @@ bool both_sides_off_surface(const cv::Mat& depth_m, const Eigen::Vector2d& uv, c
 
 }  // namespace
 
+double line_sample_step_m(double configured_m) { return configured_m > 0 ? std::max(configured_m, 0.001) : 0.01; }
+
 double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const Intrinsics& K,
                             const LineSupportConfig& cfg) {
   const Eigen::Vector3d d_cam = line.p1_m - line.p0_m;
@@ -99,9 +101,7 @@ double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const
   if (dir_img.norm() < 1e-9) return -1;  // seen end-on: no sides to look at
   const Eigen::Vector2d n_img = Eigen::Vector2d(-dir_img.y(), dir_img.x()).normalized();
   const double f_px = 0.5 * (K.fx + K.fy);
-  // A step of 0 or less is the default 1 cm; one under 1 mm samples no finer
-  // (a config may set any number, and the loop below counts the steps).
-  const double step_m = cfg.sample_step_m > 0 ? std::max(cfg.sample_step_m, 0.001) : 0.01;
+  const double step_m = line_sample_step_m(cfg.sample_step_m);
   const int steps = static_cast<int>(std::floor(length_m / step_m));
   int told = 0, out = 0;
   for (int i = 0; i <= steps; ++i) {

@@ -21,6 +21,11 @@ namespace pushview {
 double line_stand_out_share(const Segment3D& line, const cv::Mat& depth_m, const Intrinsics& K,
                             const LineSupportConfig& cfg);
 
+// The sample step of the line checks (line_support, line_crossing) from a
+// configured one: 0 or less is the default 1 cm, and under 1 mm is 1 mm (a
+// config may set any number, and the checks count their steps in an int).
+double line_sample_step_m(double configured_m);
+
 // The lines that stand out (share >= cfg.min_share, or no sample tells:
 // nothing says the line is not a branch); all of them when disabled. The
 // others, with their shares, are appended to `dropped` when given.
