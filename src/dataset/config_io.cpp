@@ -57,7 +57,7 @@ template <class F> void visit(RequestSphereConfig& c, F&& f) {
   f("nearest_centre", c.nearest_centre); f("concentric_radii", c.concentric_radii);
 }
 template <class F> void visit(SurfaceGrowConfig& c, F&& f) {
-  f("enabled", c.enabled); f("max_rms_radii", c.max_rms_radii);
+  f("enabled", c.enabled); f("max_rms_radii", c.max_rms_radii); f("max_rms_noise_sigmas", c.max_rms_noise_sigmas);
   f("tolerance_radii", c.tolerance_radii); f("noise_per_m2", c.noise_per_m2); f("noise_sigmas", c.noise_sigmas);
   f("max_points", c.max_points); f("min_points", c.min_points); f("edge_radii", c.edge_radii);
   f("sliver_min_points", c.sliver_min_points);

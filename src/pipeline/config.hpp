@@ -72,6 +72,13 @@ struct RequestSphereConfig {
 struct SurfaceGrowConfig {
   bool enabled = true;
   double max_rms_radii = 0.12;
+  // or, where the sensor's noise at the sphere's front depth (noise_per_m2
+  // z^2) times max_rms_noise_sigmas is more, within that: a far fruit's
+  // readings scatter about its surface by more than 0.12 radii. 1.5 x 0.003
+  // z^2 is a D435's own noise, 0.08 px z^2 / (383 px x 5 cm) = 0.0042 z^2
+  // (docs/method.md, "The visible fruit grown on its surface"). 0:
+  // max_rms_radii alone.
+  double max_rms_noise_sigmas = 1.5;
   double tolerance_radii = 0.12;
   double noise_per_m2 = 0.003, noise_sigmas = 2.0;
   int max_points = 2000;

@@ -88,6 +88,14 @@ double surface_tolerance(const SurfaceGrowConfig& cfg, const Sphere& s, double z
   return std::max(cfg.tolerance_radii * s.r, cfg.noise_sigmas * cfg.noise_per_m2 * z * z);
 }
 
+// The largest RMS residual of an accepted fit: a share of the radius, or
+// the sensor's noise at the sphere's front where that is more (a far
+// fruit's readings scatter by more than 0.12 radii).
+double max_rms(const SurfaceGrowConfig& cfg, const Sphere& s) {
+  const double z_front = s.c.z() - s.r;
+  return std::max(cfg.max_rms_radii * s.r, cfg.max_rms_noise_sigmas * cfg.noise_per_m2 * z_front * z_front);
+}
+
 // Whether candidate o shares over half of the smaller of the two masks with
 // blob b: the same fruit, found by two searches.
 bool same_fruit(const FruitBlob& o, const FruitBlob& b) {
@@ -160,7 +168,7 @@ FruitBlob grow_on_surface(const FruitBlob& blob, const cv::Mat& depth_m, const I
   const std::optional<Sphere> s = fit_centre(pts, r);
   // A sphere of a plausible fruit that the readings fit, centred behind
   // the visible surface (a flat or concave patch fits a huge or a reversed one).
-  if (!s || s->c.z() <= blob.depth_median_m || rms_residual(pts, *s) > cfg.max_rms_radii * s->r) return blob;
+  if (!s || s->c.z() <= blob.depth_median_m || rms_residual(pts, *s) > max_rms(cfg, *s)) return blob;
 
   // The sphere's silhouette box; readings on its camera-side surface join.
   const Eigen::Vector2d c_px = project_px(K, s->c);

@@ -5,7 +5,8 @@
 // do not; nor does anything when the key is off. A branch across the apple
 // parts its surface: the piece beyond joins through the branch (step 4 of
 // that section), and nothing behind the apple does. The same fruit found
-// by two searches does not keep the grown mask from its own pixels.
+// by two searches does not keep the grown mask from its own pixels. A far
+// apple, whose readings scatter by more than 0.12 radii, still grows.
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -55,6 +56,17 @@ RayScene apple_at_centre(const Intrinsics& K, double z) {
 // Its touching neighbour on the right, as large.
 void add_touching_neighbour(RayScene& s) {
   s.ellipsoids.push_back({s.ellipsoids[0].c + Eigen::Vector3d(0.074, 0.0, 0.0), {0.037, 0.037, 0.037}, kRed});
+}
+
+// An apple candidate of the given mask (its box and area measured) and median depth.
+FruitBlob apple_blob(const cv::Mat& mask, double depth_median_m) {
+  FruitBlob b;
+  b.type = FruitType::Apple;
+  b.mask = mask.clone();
+  b.bbox = cv::boundingRect(b.mask);
+  b.area_px = cv::countNonZero(b.mask);
+  b.depth_median_m = depth_median_m;
+  return b;
 }
 
 double visible_recall(const PipelineResult& res, const Rendered& r, int id) {
@@ -122,24 +134,15 @@ TEST_CASE("the same fruit found twice does not keep its own pixels out; a touchi
   RayScene s = apple_at_centre(K, z);
   add_touching_neighbour(s);
   const Rendered r = render(s);
-  auto blob_of = [](const cv::Mat& mask, double depth_m) {
-    FruitBlob b;
-    b.type = FruitType::Apple;
-    b.mask = mask.clone();
-    b.bbox = cv::boundingRect(b.mask);
-    b.area_px = cv::countNonZero(b.mask);
-    b.depth_median_m = depth_m;
-    return b;
-  };
   // The depth sphere's mask at a named pixel: the apple's central disc. The
   // colour blob of the same apple: its upper two thirds, over the disc.
   cv::Mat disc = cv::Mat::zeros(r.ids.size(), CV_8UC1);
   const double r_px = 0.037 * K.fx / z;
   cv::circle(disc, cv::Point(320, 240), static_cast<int>(0.45 * r_px), cv::Scalar(255), cv::FILLED);
-  const FruitBlob sphere = blob_of(disc & (r.ids == 0), z - 0.035);
+  const FruitBlob sphere = apple_blob(disc & (r.ids == 0), z - 0.035);
   cv::Mat upper = r.ids == 0;
   upper(cv::Rect(0, static_cast<int>(240 + 0.5 * r_px), 640, 480 - static_cast<int>(240 + 0.5 * r_px))).setTo(0);
-  const std::vector<FruitBlob> others{blob_of(upper, z - 0.03), blob_of(r.ids == 1, z - 0.03)};
+  const std::vector<FruitBlob> others{apple_blob(upper, z - 0.03), apple_blob(r.ids == 1, z - 0.03)};
   PipelineConfig cfg;
   const int apple = cv::countNonZero(r.ids == 0);
   const FruitBlob on = grow_on_surface(sphere, r.frame.depth_m, K, cfg.fruit, others, cfg.fruit.surface_grow);
@@ -223,13 +226,9 @@ TEST_CASE("a sliver of the apple with no inside still grows over the apple's sur
   add_depth_noise(r.frame.depth_m, rng, 0.002);
   const cv::Mat apple = r.ids == 0;
   // The colour found a 5 px strip across it (two branches hid the rest of its colour).
-  FruitBlob blob;
-  blob.type = FruitType::Apple;
-  blob.mask = cv::Mat::zeros(apple.size(), CV_8UC1);
-  apple(cv::Rect(0, 238, 640, 5)).copyTo(blob.mask(cv::Rect(0, 238, 640, 5)));
-  blob.bbox = cv::boundingRect(blob.mask);
-  blob.area_px = cv::countNonZero(blob.mask);
-  blob.depth_median_m = z - 0.035;
+  cv::Mat strip = cv::Mat::zeros(apple.size(), CV_8UC1);
+  apple(cv::Rect(0, 238, 640, 5)).copyTo(strip(cv::Rect(0, 238, 640, 5)));
+  const FruitBlob blob = apple_blob(strip, z - 0.035);
   PipelineConfig cfg;
   const FruitBlob on = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {}, cfg.fruit.surface_grow);
   cfg.fruit.surface_grow.sliver_min_points = 0;
@@ -240,4 +239,62 @@ TEST_CASE("a sliver of the apple with no inside still grows over the apple's sur
   CHECK(cv::countNonZero(off.mask != blob.mask) == 0);
   CHECK(cv::countNonZero(on.mask & apple) >= 0.9 * n);
   CHECK(cv::countNonZero(on.mask & ~apple) <= 0.01 * n);
+}
+
+namespace {
+
+// Stereo depth noise as a D435 makes it: sigma = 0.08 px subpixel x z^2 /
+// (383 px, its depth imagers' focal length, x 5 cm baseline) = 0.0042 z^2,
+// mostly correlated over a few pixels (a field at a quarter of the
+// resolution, as the matcher's window leaves it) and partly per pixel, read
+// in whole millimetres.
+void add_stereo_noise(cv::Mat& depth_m, std::mt19937& rng) {
+  std::normal_distribution<float> n01(0, 1);
+  cv::Mat coarse(depth_m.rows / 4 + 2, depth_m.cols / 4 + 2, CV_32F), field;
+  for (float& x : cv::Mat_<float>(coarse)) x = n01(rng);
+  cv::resize(coarse, field, depth_m.size(), 0, 0, cv::INTER_LINEAR);
+  field *= 1.6;  // bilinear interpolation of unit noise leaves a spread of ~0.6
+  for (int v = 0; v < depth_m.rows; ++v)
+    for (int u = 0; u < depth_m.cols; ++u) {
+      float& d = depth_m.at<float>(v, u);
+      if (d > 0) d = std::round((d + 0.0042f * d * d * (0.9f * field.at<float>(v, u) + 0.44f * n01(rng))) * 1000) / 1000;
+    }
+}
+
+}  // namespace
+
+TEST_CASE("a far apple's half grows back over its noisy surface; judged by the radius alone, it stays", "[fruit][grow]") {
+  // A 74 mm apple at 1.4 m: a D435's noise there (8 mm) takes the fit's
+  // RMS past 0.12 of the radius (4.5 mm).
+  const Intrinsics K = centred_camera(640, 480, 615);
+  int refused_by_radius = 0;
+  for (const uint32_t seed : {21u, 22u, 23u, 24u}) {
+    std::mt19937 rng(seed);
+    const double z = 1.4;
+    RayScene s;
+    s.K = K;
+    s.background_z = z + 0.8;
+    s.ellipsoids.push_back({backproject(K, 320, 240, z), {0.037, 0.037, 0.037}, kRed});
+    Rendered r = render(s);
+    add_stereo_noise(r.frame.depth_m, rng);
+    const cv::Mat apple = r.ids == 0;
+    // The colour found its upper half (the lower one in shade).
+    cv::Mat upper = apple.clone();
+    upper(cv::Rect(0, 240, 640, 240)).setTo(0);
+    const FruitBlob blob = apple_blob(upper, z - 0.03);
+    PipelineConfig cfg;
+    const FruitBlob on = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {}, cfg.fruit.surface_grow);
+    cfg.fruit.surface_grow.max_rms_noise_sigmas = 0;
+    const FruitBlob off = grow_on_surface(blob, r.frame.depth_m, K, cfg.fruit, {}, cfg.fruit.surface_grow);
+    const double n = cv::countNonZero(apple);
+    INFO("seed " << seed << ": recall on " << cv::countNonZero(on.mask & apple) / n << ", off "
+                 << cv::countNonZero(off.mask & apple) / n);
+    // The noise pulls the fitted centre forward by about a centimetre, and
+    // readings beyond the surface tolerance stay out: most, not all, of the
+    // lower half joins.
+    CHECK(cv::countNonZero(on.mask & apple) >= 0.6 * n);
+    CHECK(cv::countNonZero(on.mask & ~apple) <= 0.01 * n);
+    refused_by_radius += cv::countNonZero(off.mask != blob.mask) == 0 ? 1 : 0;
+  }
+  CHECK(refused_by_radius >= 3);  // the former rule refuses such fits
 }
