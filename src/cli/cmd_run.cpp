@@ -79,7 +79,7 @@ void print_candidates(const PipelineResult& r) {
 // "0.123 m at 1.19-1.17 m": a 3D line's length and its ends' depths.
 std::string line_extent(const Segment3D& s) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f m at %.2f-%.2f m", (s.p1_m - s.p0_m).norm(), s.p0_m.z(), s.p1_m.z());
+  std::snprintf(buf, sizeof buf, "%.3f m at %.2f-%.2f m", length_m(s), s.p0_m.z(), s.p1_m.z());
   return buf;
 }
 
@@ -87,7 +87,7 @@ std::string line_extent(const Segment3D& s) {
 // the lines kept for the target no longer hold it.
 std::string kept_line_name(const PipelineResult& r, const Segment3D& s) {
   char len[32];
-  std::snprintf(len, sizeof len, "%.3f m", (s.p1_m - s.p0_m).norm());
+  std::snprintf(len, sizeof len, "%.3f m", length_m(s));
   for (size_t i = 0; i < r.lines.size(); ++i)
     if (r.lines[i].p0_m == s.p0_m && r.lines[i].p1_m == s.p1_m) return "line " + std::to_string(i) + " (" + len + ")";
   return std::string("a ") + len + " line";

@@ -284,15 +284,13 @@ std::vector<Segment3D> extend_segment_to_3d(const BranchSegment2D& s, const Bran
 
 namespace {
 
-double segment_length_m(const Segment3D& s) { return (s.p1_m - s.p0_m).norm(); }
-
 // Whether s lies on k's line: parallel within acos(cos_max), both its ends
 // within max_offset_m of the line, and no more than max_gap_m beyond k's
 // extent along it (overlapping counts). *t_lo and *t_hi get s's extent
 // along k, from k.p0_m towards k.p1_m.
 bool on_line_of(const Segment3D& s, const Segment3D& k, double cos_max, double max_offset_m, double max_gap_m,
                 double* t_lo, double* t_hi) {
-  const double len_k = segment_length_m(k);
+  const double len_k = length_m(k);
   const Eigen::Vector3d dir_k = (k.p1_m - k.p0_m) / len_k;
   if (std::abs(dir_k.dot((s.p1_m - s.p0_m).normalized())) < cos_max) return false;
   if (point_line_distance(s.p0_m, k.p0_m, dir_k) > max_offset_m || point_line_distance(s.p1_m, k.p0_m, dir_k) > max_offset_m)
@@ -311,7 +309,7 @@ std::vector<Segment3D> collinear_continuations(const std::vector<Segment3D>& sho
   for (const Segment3D& s : short_lines) {
     double t_lo = 0, t_hi = 0;
     for (const Segment3D& l : lines)
-      if (segment_length_m(l) > 0 && on_line_of(s, l, cos_max, cfg.short_max_offset_m, cfg.short_max_gap_m, &t_lo, &t_hi)) {
+      if (length_m(l) > 0 && on_line_of(s, l, cos_max, cfg.short_max_offset_m, cfg.short_max_gap_m, &t_lo, &t_hi)) {
         kept.push_back(s);
         break;
       }
@@ -321,7 +319,7 @@ std::vector<Segment3D> collinear_continuations(const std::vector<Segment3D>& sho
 
 std::vector<Segment3D> merge_similar_3d(std::vector<Segment3D> segs, const Hough3DConfig& cfg) {
   std::sort(segs.begin(), segs.end(),
-            [](const Segment3D& a, const Segment3D& b) { return segment_length_m(a) > segment_length_m(b); });
+            [](const Segment3D& a, const Segment3D& b) { return length_m(a) > length_m(b); });
   std::vector<Segment3D> kept;
   const double cos_merge = std::cos(cfg.merge_angle_rad);
   for (const auto& s : segs) {
@@ -329,7 +327,7 @@ std::vector<Segment3D> merge_similar_3d(std::vector<Segment3D> segs, const Hough
     for (auto& k : kept) {
       double t_lo = 0, t_hi = 0;
       if (!on_line_of(s, k, cos_merge, cfg.merge_dist_m, cfg.max_gap_m, &t_lo, &t_hi)) continue;  // not on its line, or apart along it
-      const double len_k = segment_length_m(k);
+      const double len_k = length_m(k);
       const Eigen::Vector3d dir_k = (k.p1_m - k.p0_m) / len_k;
       const Eigen::Vector3d o_cam = k.p0_m;
       k.p0_m = o_cam + std::min(0.0, t_lo) * dir_k;

@@ -11,8 +11,6 @@
 namespace pushview {
 namespace {
 
-double length_m(const Segment3D& s) { return (s.p1_m - s.p0_m).norm(); }
-
 // The angle between the two lines' directions, in radians, in [0, pi/2].
 double angle_between_rad(const Segment3D& a, const Segment3D& b) {
   return deg_to_rad(undirected_angle_deg(a.p1_m - a.p0_m, b.p1_m - b.p0_m));

@@ -49,6 +49,8 @@ struct Segment3D {
   bool near_view = false;  // within d_V of the frustum and in front of the fruit
 };
 
+inline double length_m(const Segment3D& s) { return (s.p1_m - s.p0_m).norm(); }
+
 struct FruitEstimate {
   FruitType type = FruitType::Orange;
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  // completed centroid (u-hat_c, v-hat_c)

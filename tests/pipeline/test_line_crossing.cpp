@@ -131,7 +131,7 @@ TEST_CASE("a dropped line is reported with the line it crosses", "[line_crossing
   CHECK(dropped[0].crossed.p0_m == kMain.p0_m);
   CHECK(dropped[0].angle_deg == Approx(40).margin(1e-6));
   CHECK(dropped[0].share == Approx(7.0 / 11.0));
-  // Nothing dropped, nothing reported; disabled, nothing either.
+  // Nothing dropped, nothing reported.
   dropped.clear();
   drop_lines_across_branches({kMain, line_at({0, 0, 0.95}, 40, 0.10)}, cfg, &dropped);
   CHECK(dropped.empty());
